@@ -3,12 +3,13 @@
 add_subdirectory(depth_decode)
 add_subdirectory(features)
 add_subdirectory(eval)
+add_subdirectory(pose3dps)
+add_subdirectory(part_scoring)
 
 orpose_library(orpose_stages
   SOURCES register_stages.cc
-  DEPS orpose_pipeline orpose_stage_depth_decode orpose_stage_features orpose_stage_eval)
-# Implemented, not registered until their inputs exist (a trained model for
-# part scoring and 3DPS; 3DPS part candidates for the temporal MRF).
-add_subdirectory(pose3dps)
-add_subdirectory(part_scoring)
+  DEPS orpose_pipeline orpose_stage_depth_decode orpose_stage_features orpose_stage_eval
+       orpose_stage_part_scoring orpose_stage_pose3dps)
+# Not registered until its input exists (3DPS part candidates of a sequence
+# for the temporal MRF); its tests link it directly.
 add_subdirectory(temporal)

@@ -3,6 +3,8 @@
 #include "stages/depth_decode/depth_decode.h"
 #include "stages/eval/eval_commands.h"
 #include "stages/features/features_stage.h"
+#include "stages/part_scoring/part_scoring_stage.h"
+#include "stages/pose3dps/pose3dps_stage.h"
 
 namespace orpose {
 
@@ -11,6 +13,10 @@ void RegisterStages(StageRegistry* registry) {
       "16-bit depth to metric float depth: invalid kept invalid, 7x7 median, back-projection (§6.2.4.2)");
   registry->Register<FeaturesStage>(
       "feature pyramid per view-frame: FMP HOG on colour (ihog) and depth (dhog), HONV, HDD (§5.2.2-5.3.2)");
+  registry->Register<PartScoringStage>(
+      "the model's part templates over each feature pyramid level -> score maps per joint and mixture (eq. 5.2)");
+  registry->Register<Pose3dpsStage>(
+      "3D pictorial structures: exact tree DP with psi2D / psi3D pairwise terms, Alg. 5.1, NMS (§5.2.4-5.2.5)");
 }
 
 void AddStageCommands(CommandTable* table) {

@@ -2,8 +2,8 @@
 # maps (MISSION.md stage 3). The model and the score-map contract live in
 # stages/pose3dps (the consumer), so this library depends on it.
 orpose_library(orpose_stage_part_scoring
-  SOURCES feature_pyramid.cc template_scorer.cc part_scoring_stage.cc
-  DEPS orpose_pipeline orpose_stage_pose3dps)
+  SOURCES feature_pyramid.cc feature_adapter.cc template_scorer.cc part_scoring_stage.cc
+  DEPS orpose_pipeline orpose_stage_pose3dps orpose_stage_features)
 
 if(ORPOSE_BUILD_BENCHMARKS)
   add_executable(orpose_bench_part_scoring bench_part_scoring.cc)

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "io/recording.h"
+#include "stages/part_scoring/feature_adapter.h"
 #include "stages/part_scoring/template_scorer.h"
 #include "stages/pose3dps/model_io.h"
 #include "stages/pose3dps/score_maps.h"
@@ -18,6 +19,8 @@ bool PartScoringOptions::Check(std::string* why) const {
   return true;
 }
 
+PartScoringStage::PartScoringStage() : source_(std::make_shared<FeaturesExrSource>()) {}
+
 std::string PartScoringFileName(int group) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "frame_%06d.exr", group);
@@ -26,10 +29,7 @@ std::string PartScoringFileName(int group) {
 
 ShardSummary PartScoringStage::Run(StageContext& ctx, const ShardId& shard) {
   if (shard.views.size() != 1) return ShardSummary::Failed("part_scoring runs per view; shard " + shard.Name());
-  if (!source_) {
-    return ShardSummary::Failed("part_scoring: no feature source (the adapter from the features stage's output "
-                                "is not written yet)");
-  }
+  if (!source_) return ShardSummary::Failed("part_scoring: no feature source");
   Pose3dpsModel model;
   Status st = ReadModelJson(options_.model, &model);
   if (!st.ok()) return ShardSummary::Failed(st.message());

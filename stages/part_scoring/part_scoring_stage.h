@@ -2,11 +2,9 @@
 // pyramid -> one score-map EXR per view-frame (MISSION.md stage 3;
 // stages/pose3dps/score_maps.h is the output contract).
 //
-// NOT registered in stages/register_stages.cc yet: no trained model exists
-// (registration comes with the learning issue), and the features come
-// through a FeatureSource: the adapter that reads stages/features' mosaic
-// EXRs (or streams its library) into a FeaturePyramid is not written, so a
-// stage without a source fails its shard saying so.
+// The features come through a FeatureSource; the registered stage reads the
+// features stage's mosaic EXRs (FeaturesExrSource, feature_adapter.h), tests
+// may hand it another source.
 //
 // Per view-frame: source->Load; the pyramid must match the model
 // (CheckFeatureContract: descriptors, feature_dims, cell_size; a mismatch
@@ -45,7 +43,8 @@ struct PartScoringOptions {
 
 class PartScoringStage : public StageWithOptions<PartScoringOptions> {
  public:
-  explicit PartScoringStage(std::shared_ptr<FeatureSource> source = nullptr) : source_(std::move(source)) {}
+  PartScoringStage();  // reads the features stage's EXRs (feature_adapter.h)
+  explicit PartScoringStage(std::shared_ptr<FeatureSource> source) : source_(std::move(source)) {}
   const char* type() const override { return "part_scoring"; }
   int version() const override { return 1; }
   ShardScope scope() const override { return ShardScope::kPerView; }

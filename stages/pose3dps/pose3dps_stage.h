@@ -3,9 +3,6 @@
 // depth.Z) -> scored skeleton candidates, `<output>/frame_<group %06d>.json`
 // (candidates_json.h).
 //
-// NOT registered in stages/register_stages.cc yet: no trained model exists;
-// registration comes with the learning issue.
-//
 // Per view-frame: the score maps must carry this model's hash (else the
 // shard fails: the upstream stage used another model); the depth EXR is
 // needed for 3D pairwise types (a frame without one is an item error) and

@@ -4,8 +4,7 @@ foreach(src ${ORPOSE_STAGE_TESTS})
   get_filename_component(stem ${src} NAME_WE)
   orpose_test(stages_${stem} SOURCES ${src} DEPS orpose_stages orpose_test_stages)
 endforeach()
-# pose3dps_* and part_scoring_* tests link their stage libraries (not in
-# orpose_stages until the stages are registered).
+# pose3dps_* and part_scoring_* tests name their stage libraries (also in orpose_stages).
 foreach(src ${ORPOSE_STAGE_TESTS})
   get_filename_component(stem ${src} NAME_WE)
   if(stem MATCHES "^(pose3dps|part_scoring)_")

@@ -1,5 +1,5 @@
-// The part_scoring and pose3dps stage classes run directly (they are not
-// registered yet): a tiny recording, an in-memory feature source, a
+// The part_scoring and pose3dps stage classes run directly (outside the
+// engine): a tiny recording, an in-memory feature source, a
 // synthetic model; outputs read back; mismatches refused with messages.
 #include <filesystem>
 #include <fstream>

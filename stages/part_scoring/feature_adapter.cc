@@ -1,0 +1,54 @@
+#include "stages/part_scoring/feature_adapter.h"
+
+#include <cstring>
+#include <filesystem>
+
+#include "stages/features/feature_io.h"
+#include "stages/features/features_stage.h"
+
+namespace orpose {
+
+Status ScoringPyramidFromFeatures(const features::FeaturePyramid& in, FeaturePyramid* out) {
+  out->descriptors.clear();
+  for (const features::DescriptorBlock& b : in.layout.blocks) {
+    if (b.name != "trunc") out->descriptors.push_back(b.name);
+  }
+  out->feature_dims = in.layout.dims;
+  out->cell_size = in.cell_size;
+  out->levels.clear();
+  const int skip = in.pad - 1;  // padded cells before histogram cell 0
+  if (skip < 0) return Status::Error("feature pyramid without padding (pad = 0): FMP pads at least one cell");
+  const int dims = in.layout.dims;
+  for (const features::FeatureLevel& level : in.levels) {
+    if (!level.computed) continue;
+    const features::LevelGeometry& g = level.geometry;
+    const int rows = g.rows() - skip, cols = g.cols() - skip;
+    if (rows <= 0 || cols <= 0) continue;
+    FeatureLevel f = MakeFeatureLevel(rows, cols, dims, g.scale_x);
+    float* dst = reinterpret_cast<float*>(f.cells.data);
+    for (int r = 0; r < rows; ++r) {
+      std::memcpy(dst + static_cast<size_t>(r) * cols * dims, level.Cell(r + skip, skip),
+                  sizeof(float) * static_cast<size_t>(cols) * dims);
+    }
+    out->levels.push_back(std::move(f));
+  }
+  if (out->levels.empty()) return Status::Error("the feature pyramid has no computed level");
+  return Status::Ok();
+}
+
+Status FeaturesExrSource::Load(const std::vector<std::string>& input_dirs, int /*view*/, int group,
+                               FeaturePyramid* out) {
+  const std::string name = FeaturesFileName(group);
+  for (const std::string& dir : input_dirs) {
+    const std::string path = dir + "/" + name;
+    if (!std::filesystem::exists(path)) continue;
+    features::FeaturePyramid pyramid;
+    ORPOSE_RETURN_IF_ERROR(features::ReadFeaturePyramid(path, &pyramid));
+    Status st = ScoringPyramidFromFeatures(pyramid, out);
+    if (!st.ok()) return Status::Error(path + ": " + st.message());
+    return Status::Ok();
+  }
+  return Status::Error("no features (the features stage wrote no " + name + ")");
+}
+
+}  // namespace orpose
