@@ -13,3 +13,9 @@ orpose_library(orpose_stages
 # Not registered until its input exists (3DPS part candidates of a sequence
 # for the temporal MRF); its tests link it directly.
 add_subdirectory(temporal)
+# `orpose sweep`: cross-validation sweeps from YAML (stages/sweep/).
+add_subdirectory(sweep)
+target_link_libraries(orpose_stages PUBLIC orpose_stage_sweep)
+# `orpose train parts`: learning 3DPS models (stages/train/).
+add_subdirectory(train)
+target_link_libraries(orpose_stages PUBLIC orpose_stage_train)

@@ -3,8 +3,10 @@
 #include "stages/depth_decode/depth_decode.h"
 #include "stages/eval/eval_commands.h"
 #include "stages/features/features_stage.h"
+#include "stages/sweep/sweep_command.h"
 #include "stages/part_scoring/part_scoring_stage.h"
 #include "stages/pose3dps/pose3dps_stage.h"
+#include "stages/train/train_command.h"
 
 namespace orpose {
 
@@ -21,6 +23,8 @@ void RegisterStages(StageRegistry* registry) {
 
 void AddStageCommands(CommandTable* table) {
   eval::AddEvalCommands(table);
+  train::AddTrainCommands(table);
+  sweep::AddSweepCommands(table);
 }
 
 }  // namespace orpose

@@ -12,3 +12,5 @@ if(ORPOSE_BUILD_BENCHMARKS)
   target_link_libraries(orpose_bench_pose3dps PRIVATE orpose_stage_pose3dps)
   target_compile_options(orpose_bench_pose3dps PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
+# Skeleton overlays drawn by the pose3dps stage (overlay.h).
+target_sources(orpose_stage_pose3dps PRIVATE overlay.cc)

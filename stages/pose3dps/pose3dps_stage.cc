@@ -2,12 +2,16 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 
+#include "io/atomic_file.h"
+#include "io/depth_image.h"
 #include "io/exr.h"
 #include "io/recording.h"
 #include "stages/pose3dps/candidates_json.h"
 #include "stages/pose3dps/infer_frame.h"
 #include "stages/pose3dps/model_io.h"
+#include "stages/pose3dps/overlay.h"
 
 namespace orpose {
 namespace {
@@ -114,6 +118,19 @@ ShardSummary Pose3dpsStage::Run(StageContext& ctx, const ShardId& shard) {
     CandidatesHeader h{cal.name, g, f->stem, hash, PairwiseTypeName(model.pairwise)};
     st = WriteCandidatesJson(ctx.output_dir() + "/" + Pose3dpsFileName(g), h, found);
     if (!st.ok()) return ShardSummary::Failed(where + ": " + st.message());
+    if (options_.overlay_people > 0) {
+      cv::Mat bgr;
+      st = ReadColorImage(f->color_path, &bgr);
+      if (!st.ok()) {
+        item_error("overlay: " + st.message());
+        continue;
+      }
+      DrawSkeletons(model, found, options_.overlay_people, &bgr);
+      std::vector<uchar> jpg;
+      cv::imencode(".jpg", bgr, jpg, {cv::IMWRITE_JPEG_QUALITY, 90});
+      st = WriteFileAtomic(ctx.output_dir() + "/" + FrameFile(g, "jpg"), std::string(jpg.begin(), jpg.end()));
+      if (!st.ok()) return ShardSummary::Failed(where + ": " + st.message());
+    }
     people += static_cast<int64_t>(found.size());
     ++s.items_ok;
     ctx.Progress(1);

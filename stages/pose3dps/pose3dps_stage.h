@@ -26,6 +26,7 @@ struct Pose3dpsOptions {
   double min_valid_fraction = 0.25;  // of a cell's pixels with depth for a measured cell depth
   int fill_radius_cells = 2;      // invalid-depth fallback radius (state_space.h); 0 = exclude
   std::string search_window = "exact";  // exact | thesis (eq. 5.10 as written; may miss pairs)
+  int overlay_people = 0;         // > 0: also write frame_<group>.jpg with the best this many drawn (overlay.h)
 
   void Describe(OptionsDescriber& d) {
     d.Field("model", &model, "3DPS model file (JSON, stages/pose3dps/model_io.h)");
@@ -39,6 +40,9 @@ struct Pose3dpsOptions {
             "cells without depth take the median of measured cells within this radius; 0 = excluded").Range(0, 50);
     d.Field("search_window", &search_window, "Alg. 5.1 candidate window: exact (tangent cone) or thesis (eq. 5.10)")
         .OneOf({"exact", "thesis"});
+    d.Field("overlay_people", &overlay_people,
+            "also write frame_<group>.jpg: the colour frame with this many best skeletons drawn; 0 = none")
+        .Range(0, 100);
   }
   bool Check(std::string* why) const;
 };
@@ -48,7 +52,8 @@ class Pose3dpsStage : public StageWithOptions<Pose3dpsOptions> {
   const char* type() const override { return "pose3dps"; }
   int version() const override { return 1; }
   ShardScope scope() const override { return ShardScope::kPerView; }
-  std::vector<std::string> default_inputs() const override { return {"part_scoring", "depth_decode"}; }
+  // The colour frames are read for overlays only (overlay_people > 0).
+  std::vector<std::string> default_inputs() const override { return {"part_scoring", "depth_decode", kRawColor}; }
   std::vector<std::string> KeyFiles() const override { return {options_.model}; }
   ShardSummary Run(StageContext& ctx, const ShardId& shard) override;
 };

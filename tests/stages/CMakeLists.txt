@@ -18,3 +18,27 @@ foreach(src ${ORPOSE_STAGE_TESTS})
     target_link_libraries(stages_${stem} PRIVATE orpose_stage_temporal)
   endif()
 endforeach()
+# fusion_* and mv_refine_* tests: the refinement tests render people with the
+# generator (stages/mv_refine/synthetic_scene.h).
+foreach(src ${ORPOSE_STAGE_TESTS})
+  get_filename_component(stem ${src} NAME_WE)
+  if(stem MATCHES "^(fusion|mv_refine)_")
+    target_link_libraries(stages_${stem} PRIVATE orpose_stage_mv_refine_synth)
+  endif()
+endforeach()
+# sweep_* tests run real orpose commands as child processes: the `orpose`
+# executable itself (its path as ORPOSE_EXE).
+foreach(src ${ORPOSE_STAGE_TESTS})
+  get_filename_component(stem ${src} NAME_WE)
+  if(stem MATCHES "^sweep_")
+    add_dependencies(stages_${stem} orpose)
+    target_compile_definitions(stages_${stem} PRIVATE ORPOSE_EXE="$<TARGET_FILE:orpose>")
+  endif()
+endforeach()
+# train_* tests link the training library (also in orpose_stages).
+foreach(src ${ORPOSE_STAGE_TESTS})
+  get_filename_component(stem ${src} NAME_WE)
+  if(stem MATCHES "^train_")
+    target_link_libraries(stages_${stem} PRIVATE orpose_stage_train orpose_datasets)
+  endif()
+endforeach()

@@ -1,0 +1,8 @@
+# stages/train/: learning 3DPS models (§5.2.5 after Yang & Ramanan 2013):
+# mixtures, the structured SVM's dual QP, hard-negative mining, the staged
+# schedule, held-out evaluation; `orpose train parts`.
+orpose_library(orpose_stage_train
+  SOURCES weight_layout.cc dual_qp.cc train_options.cc training_data.cc mixtures.cc examples.cc mining.cc
+          heldout.cc trainer.cc train_command.cc
+  DEPS orpose_pipeline orpose_stage_features orpose_stage_depth_decode orpose_stage_part_scoring
+       orpose_stage_pose3dps orpose_stage_eval)

@@ -1,0 +1,109 @@
+// `orpose train parts` end to end on rendered frames (datasets/): a model
+// trained on one small synthetic recording finds the people of a held-out
+// recording (PCK and AP from the held-out evaluation), and training stopped
+// after a step and resumed gives the same model bytes as one uninterrupted run.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "datasets/generator.h"
+#include "datasets/synth_config.h"
+#include "io/atomic_file.h"
+#include "stages/pose3dps/model_io.h"
+#include "stages/train/trainer.h"
+#include "tests/pipeline/fixtures.h"
+
+namespace orpose::train {
+namespace {
+namespace fs = std::filesystem;
+
+// Two single-camera recordings (day1 to train, day2 held out) of 1-2 staff.
+std::string MakeDataset() {
+  static const std::string root = [] {
+    const std::string dir = testing_stages::FreshDir("train_e2e_data");
+    const std::string cfg = dir + "/synth.yaml";
+    std::ofstream(cfg) << "name: tiny\nseed: 3\nscene: {kind: ct}\n"
+                          "cameras: {layout: ceiling, num_cameras: 1}\n"
+                          "timeline: {groups: 2, duration_s: 300, annotated_frames: 14, negative_frames: 6}\n"
+                          "people: {min_people: 1, max_people: 2, empty_start_s: 30, empty_end_s: 30}\n";
+    synth::SynthOptions o;
+    Status st = synth::LoadSynthConfig(cfg, &o);
+    EXPECT_TRUE(st.ok()) << st.message();
+    synth::GenerateSummary summary;
+    st = synth::GenerateDataset(o, dir + "/data", &summary);
+    EXPECT_TRUE(st.ok()) << st.message();
+    return dir + "/data";
+  }();
+  return root;
+}
+
+TrainPartsOptions Options(const std::string& out) {
+  TrainPartsOptions o;
+  o.name = "e2e";
+  o.output = out + "/model.json";
+  o.workdir = out + "/work";
+  o.dataset.root = MakeDataset();
+  o.dataset.recordings = {"day1"};
+  o.features.descriptors = {"ihog"};
+  o.features.levels_per_octave = 5;
+  o.model.pairwise = "psi2d";
+  o.model.mixtures = 2;
+  o.schedule.part_negatives = 100;
+  o.schedule.mine_negative_frames = 6;
+  o.schedule.mine_positive_frames = 6;
+  o.threads = 2;
+  return o;
+}
+
+TEST(TrainParts, AModelTrainedOnRenderedFramesFindsPeopleInAHeldOutRecording) {
+  const std::string out = testing_stages::FreshDir("train_e2e_heldout");
+  TrainPartsOptions o = Options(out);
+  o.evaluation.recordings = {"day2"};
+  TrainSummary summary;
+  const Status st = TrainParts(o, &summary);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_GT(summary.positives, 10);
+  Pose3dpsModel model;
+  ASSERT_TRUE(ReadModelJson(o.output, &model).ok());
+  std::string text;
+  ASSERT_TRUE(ReadFileToString(out + "/model.eval.json", &text).ok());
+  const nlohmann::json eval = nlohmann::json::parse(text);
+  ASSERT_TRUE(ReadFileToString(out + "/model.train.json", &text).ok());
+  const nlohmann::json train = nlohmann::json::parse(text);
+  EXPECT_GT(train["peak_rss_mb"].get<double>(), 0);
+  for (const auto& step : train["steps"]) EXPECT_FALSE(step["qp_passes"].empty());
+  RecordProperty("pck_thesis", eval["pck_thesis"]["mean"].dump());
+  RecordProperty("ap_voc_normal", eval["ap_voc_normal"].dump());
+  std::printf("held-out: PCK (thesis) %.1f %%, head %.1f %%, AP N %.3f over %d persons\n",
+              eval["pck_thesis"]["mean"].get<double>(), eval["pck_thesis"]["Head"].get<double>(),
+              eval["ap_voc_normal"].get<double>(), eval["persons"].get<int>());
+  EXPECT_GT(eval["persons"].get<int>(), 5);
+  // An untrained (zero-template) model scores ~0 % here; these are far
+  // below what training reaches and far above chance.
+  EXPECT_GT(eval["pck_thesis"]["Head"].get<double>(), 30.0);
+  EXPECT_GT(eval["ap_voc_normal"].get<double>(), 0.2);
+}
+
+TEST(TrainParts, StoppedAndResumedGivesTheSameModelAsOneRun) {
+  const std::string a = testing_stages::FreshDir("train_e2e_resume_a");
+  const std::string b = testing_stages::FreshDir("train_e2e_resume_b");
+  TrainPartsOptions oa = Options(a), ob = Options(b);
+  oa.schedule.joint_rounds = ob.schedule.joint_rounds = 1;
+  oa.schedule.latent_rounds = ob.schedule.latent_rounds = 1;
+  oa.threads = 1;  // and another thread count
+  oa.stop_after_step = 2;
+  ASSERT_TRUE(TrainParts(oa).ok());
+  EXPECT_FALSE(fs::exists(oa.output)) << "stopped before the end: no model yet";
+  oa.stop_after_step = 0;
+  ASSERT_TRUE(TrainParts(oa).ok());
+  ASSERT_TRUE(TrainParts(ob).ok());
+  std::string ma, mb;
+  ASSERT_TRUE(ReadFileToString(oa.output, &ma).ok());
+  ASSERT_TRUE(ReadFileToString(ob.output, &mb).ok());
+  EXPECT_EQ(ma, mb);
+}
+
+}  // namespace
+}  // namespace orpose::train
