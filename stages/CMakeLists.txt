@@ -16,6 +16,10 @@ add_subdirectory(temporal)
 # `orpose sweep`: cross-validation sweeps from YAML (stages/sweep/).
 add_subdirectory(sweep)
 target_link_libraries(orpose_stages PUBLIC orpose_stage_sweep)
+# Multi-view fusion (§6.2.4.1) and the multi-view energy refinement (§6.2.4.2).
+add_subdirectory(fusion)
+add_subdirectory(mv_refine)
+target_link_libraries(orpose_stages PUBLIC orpose_stage_fusion orpose_stage_mv_refine)
 # `orpose train parts`: learning 3DPS models (stages/train/).
 add_subdirectory(train)
 target_link_libraries(orpose_stages PUBLIC orpose_stage_train)

@@ -3,6 +3,8 @@
 #include "stages/depth_decode/depth_decode.h"
 #include "stages/eval/eval_commands.h"
 #include "stages/features/features_stage.h"
+#include "stages/fusion/fusion_stage.h"
+#include "stages/mv_refine/mv_refine_stage.h"
 #include "stages/sweep/sweep_command.h"
 #include "stages/part_scoring/part_scoring_stage.h"
 #include "stages/pose3dps/pose3dps_stage.h"
@@ -19,6 +21,10 @@ void RegisterStages(StageRegistry* registry) {
       "the model's part templates over each feature pyramid level -> score maps per joint and mixture (eq. 5.2)");
   registry->Register<Pose3dpsStage>(
       "3D pictorial structures: exact tree DP with psi2D / psi3D pairwise terms, Alg. 5.1, NMS (§5.2.4-5.2.5)");
+  registry->Register<FusionStage>(
+      "multi-view fusion: merge cross-view skeletons with head and neck within T_s, shoulder L/R association, side votes (§6.2.4.1)");
+  registry->Register<MvRefineStage>(
+      "multi-view RGB-D energy refinement: Φconf + Φdepth + part lengths, coarse-to-fine labels, exact tree DP (§6.2.4.2)");
 }
 
 void AddStageCommands(CommandTable* table) {
