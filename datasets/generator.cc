@@ -230,7 +230,8 @@ Status PlanGroup(const SynthOptions& o, int g, const MvorSource* mvor, GroupPlan
   return Status::Ok();
 }
 
-void RenderFrame(const SynthOptions& o, const GroupPlan& plan, int i, FrameResult* out) {
+void RenderFrame(const SynthOptions& o, const GroupPlan& plan, int i, FrameResult* out,
+                 const RenderFrameOptions& ro) {
   out->labels = plan.scene.labels;
   out->people.clear();
   out->mesh = Mesh();
@@ -273,7 +274,8 @@ void RenderFrame(const SynthOptions& o, const GroupPlan& plan, int i, FrameResul
     }
     vf.depth = SimulateDepth(vf.render, proj, view, out->labels, o.sensor, SeedOf({seed, kSeedDepth, g, f, c}));
     vf.colour = SimulateColour(vf.render, o.sensor, SeedOf({seed, kSeedColour, g, f, c}));
-    vf.truth = ComputeViewTruth(out->mesh, out->labels, out->people, view, vf.render, o.min_visible_pixels, &scratch);
+    vf.truth = ComputeViewTruth(out->mesh, out->labels, out->people, view, vf.render, o.min_visible_pixels, &scratch,
+                                ro.full_image_truth);
   }
 }
 

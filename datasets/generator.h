@@ -75,8 +75,14 @@ struct FrameResult {
   std::vector<ViewFrame> views;
 };
 
+// Switches that never change the output (benchmarks and tests use them).
+struct RenderFrameOptions {
+  bool full_image_truth = false;  // reference path of ComputeViewTruth (whole-image solo renders)
+};
+
 // Renders frame i of the plan in every view.
-void RenderFrame(const SynthOptions& o, const GroupPlan& plan, int i, FrameResult* out);
+void RenderFrame(const SynthOptions& o, const GroupPlan& plan, int i, FrameResult* out,
+                 const RenderFrameOptions& ro = {});
 
 struct GenerateSummary {
   int groups = 0, view_frames = 0, annotations = 0, negatives = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "io/atomic_file.h"
 #include "io/mvor_annotations.h"
@@ -27,23 +28,75 @@ int JointStateAt(const Eigen::Vector3d& joint, double radius, int person, const 
   return out->state;
 }
 
+bool PersonScreenRect(const Mesh& mesh, int tri_first, int tri_last, const PinholeView& view, int margin,
+                      ScreenRect* rect) {
+  float xmin = std::numeric_limits<float>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
+  for (int t = tri_first; t < tri_last; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      // The same arithmetic as Rasterize's projection (renderer.cc RasterTriangle).
+      const Eigen::Vector3f p = view.R * mesh.position[mesh.triangles[t][k]] + view.t;
+      if (!(p.z() >= kRasterNear)) return false;  // near-plane clipping can move vertices: no tight rect
+      const float iz = 1.0f / p.z();
+      const float sx = view.fx * p.x() * iz + view.cx, sy = view.fy * p.y() * iz + view.cy;
+      xmin = std::min(xmin, sx);
+      xmax = std::max(xmax, sx);
+      ymin = std::min(ymin, sy);
+      ymax = std::max(ymax, sy);
+    }
+  }
+  if (!std::isfinite(xmin) || !std::isfinite(xmax) || !std::isfinite(ymin) || !std::isfinite(ymax) ||
+      std::max({std::abs(xmin), std::abs(xmax), std::abs(ymin), std::abs(ymax)}) > 1e8f) {
+    // No triangles, or absurd coordinates: let the caller use the whole image.
+    if (tri_first >= tri_last) {
+      *rect = {0, 0, -1, -1};
+      return true;
+    }
+    return false;
+  }
+  rect->x0 = std::max(0, static_cast<int>(std::floor(xmin)) - margin);
+  rect->y0 = std::max(0, static_cast<int>(std::floor(ymin)) - margin);
+  rect->x1 = std::min(view.width - 1, static_cast<int>(std::ceil(xmax)) + margin);
+  rect->y1 = std::min(view.height - 1, static_cast<int>(std::ceil(ymax)) + margin);
+  if (rect->x0 > rect->x1 || rect->y0 > rect->y1) *rect = {0, 0, -1, -1};  // off-screen
+  return true;
+}
+
 std::vector<PersonView> ComputeViewTruth(const Mesh& mesh, const std::vector<Label>& labels,
                                          const std::vector<PlacedPerson>& people, const PinholeView& view,
                                          const RenderBuffers& full, int min_visible_pixels,
-                                         RenderBuffers* solo) {
+                                         RenderBuffers* solo, bool full_image) {
   std::vector<PersonView> out;
+  const size_t n = static_cast<size_t>(full.width) * full.height;
   for (const PlacedPerson& p : people) {
     PersonView pv;
     pv.person = p.id;
     for (int j = 0; j < kNumBodyJoints; ++j)
       JointStateAt(p.joints[j], kJointSurfaceRadius[j] * std::max(1.0, p.shape.build), p.id, view, full, labels,
                    &pv.joints[j]);
-    solo->Reset(full.width, full.height, false);
-    Rasterize(mesh, view, solo, p.tri_first, p.tri_last);
+    // The solo render touches only pixels inside the person's projected
+    // bounding box, so only that rectangle is cleared and scanned.
+    ScreenRect r{0, 0, full.width - 1, full.height - 1};
+    const bool tight = !full_image && full.width == view.width && full.height == view.height &&
+                       PersonScreenRect(mesh, p.tri_first, p.tri_last, view, kPersonRectMargin, &r);
+    if (!tight) {
+      solo->Reset(full.width, full.height, false);
+    } else {
+      if (solo->width != full.width || solo->height != full.height || solo->depth.size() != n ||
+          solo->label.size() != n || !solo->colour.empty())
+        solo->Reset(full.width, full.height, false);
+      for (int y = r.y0; y <= r.y1; ++y) {
+        const size_t row = static_cast<size_t>(y) * full.width;
+        std::fill(solo->depth.begin() + row + r.x0, solo->depth.begin() + row + r.x1 + 1,
+                  std::numeric_limits<float>::infinity());
+        std::fill(solo->label.begin() + row + r.x0, solo->label.begin() + row + r.x1 + 1, kNoLabel);
+      }
+    }
+    if (r.x0 <= r.x1 && r.y0 <= r.y1) Rasterize(mesh, view, solo, p.tri_first, p.tri_last);
     int x0 = full.width, y0 = full.height, x1 = -1, y1 = -1;
-    for (int y = 0; y < full.height; ++y) {
-      for (int x = 0; x < full.width; ++x) {
-        const size_t i = static_cast<size_t>(y) * full.width + x;
+    for (int y = r.y0; y <= r.y1; ++y) {
+      const size_t row = static_cast<size_t>(y) * full.width;
+      for (int x = r.x0; x <= r.x1; ++x) {
+        const size_t i = row + x;
         const uint16_t lab = solo->label[i];
         if (lab == kNoLabel || !IsUpperBody(labels[lab].part)) continue;
         const bool head = IsHeadPart(labels[lab].part);

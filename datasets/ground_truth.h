@@ -63,11 +63,27 @@ struct PersonView {
 int JointStateAt(const Eigen::Vector3d& joint_room, double surface_radius, int person, const PinholeView& view,
                  const RenderBuffers& full, const std::vector<Label>& labels, JointView* out);
 
-// Truth for every person in one view. `scratch` is reused for the solo renders.
+// Truth for every person in one view. `scratch` is reused for the solo
+// renders; by default each person's solo render is cleared and scanned only
+// inside its projected bounding box (PersonScreenRect; whole image when a
+// vertex is behind the near plane), leaving stale pixels elsewhere in
+// `scratch`. `full_image` selects the reference path (clear and scan the
+// whole image per person); both give the same truth.
 std::vector<PersonView> ComputeViewTruth(const Mesh& mesh, const std::vector<Label>& labels,
                                          const std::vector<PlacedPerson>& people, const PinholeView& view,
                                          const RenderBuffers& full, int min_visible_pixels,
-                                         RenderBuffers* scratch);
+                                         RenderBuffers* scratch, bool full_image = false);
+
+// Inclusive pixel rectangle; empty when x0 > x1 or y0 > y1.
+struct ScreenRect {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+};
+inline constexpr int kPersonRectMargin = 2;  // px around the projected vertices
+// The pixels Rasterize(mesh, view, ..., tri_first, tri_last) can write, grown
+// by `margin` and clipped to the image. False (no tight rectangle) when a
+// vertex lies in front of the near plane, where clipping moves vertices.
+bool PersonScreenRect(const Mesh& mesh, int tri_first, int tri_last, const PinholeView& view, int margin,
+                      ScreenRect* rect);
 
 // MVOR `cameras_info.camParams` of a rig (mm, extrinsics[k]: camera k -> camera 1).
 nlohmann::json MvorCamParams(const RigCalibration& rig);

@@ -207,7 +207,7 @@ struct ClipVertex {
   V3f c;
 };
 
-constexpr float kNear = 0.05f;
+constexpr float kNear = kRasterNear;
 
 void RasterTriangle(const ClipVertex* v, const PinholeView& view, uint16_t label, RenderBuffers* buf) {
   float sx[3], sy[3], iz[3];

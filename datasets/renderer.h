@@ -21,6 +21,7 @@
 namespace orpose::synth {
 
 inline constexpr uint16_t kNoLabel = 0xffff;
+inline constexpr float kRasterNear = 0.05f;  // near clipping plane, m (camera z)
 
 struct Mesh {
   std::vector<Eigen::Vector3f> position;  // room frame

@@ -25,6 +25,38 @@ void SensorOptions::Describe(OptionsDescriber& d) {
   d.Field("jpeg_quality", &jpeg_quality, "colour JPEG quality").Range(10, 100);
 }
 
+namespace {
+
+// Exact, inlined replacements for std::round / std::lround (glibc calls them
+// out of line): round half away from zero, bit-identical results where the
+// callers use them (a -0.0 from std::round becomes +0.0, which no caller
+// distinguishes).
+inline double RoundHalfAway(double x) {
+  if (!(std::abs(x) < 4.0e15)) return std::round(x);
+  const double t = static_cast<double>(static_cast<int64_t>(x));  // trunc
+  const double f = x - t;                                          // exact
+  if (f >= 0.5) return t + 1;
+  if (f <= -0.5) return t - 1;
+  return t;
+}
+
+inline long LRoundHalfAway(float x) {
+  if (!(std::abs(x) < 1.0e9f)) return std::lround(x);
+  const long t = static_cast<long>(x);
+  const float f = x - static_cast<float>(t);  // exact
+  return t + (f >= 0.5f) - (f <= -0.5f);
+}
+
+// std::min(255, std::max(0, std::round(v))) as a byte.
+inline uint8_t RoundToByte(float v) {
+  if (!(v > 0.0f)) return 0;
+  if (v >= 255.0f) return 255;
+  const int t = static_cast<int>(v);
+  return static_cast<uint8_t>(t + (v - static_cast<float>(t) >= 0.5f));
+}
+
+}  // namespace
+
 double DepthStep(double z, const SensorOptions& o) { return z * z / (o.subpixel * o.focal_px * o.baseline_m); }
 
 double DepthNoiseStdModel(double z, const SensorOptions& o) {
@@ -37,7 +69,7 @@ double MeasureDepth(double z, const SensorOptions& o, Rng* rng) {
   if (!(z > 0) || !std::isfinite(z)) return 0;
   const double fb = o.focal_px * o.baseline_m;
   const double d = fb / z + o.sigma_disparity_px * rng->Normal();
-  const double dq = std::round(d * o.subpixel) / o.subpixel;
+  const double dq = RoundHalfAway(d * o.subpixel) / o.subpixel;
   if (dq <= 0) return 0;
   const double zm = fb / dq;
   if (zm < o.min_range_m || zm > o.max_range_m) return 0;
@@ -114,8 +146,8 @@ cv::Mat SimulateDepth(const RenderBuffers& r, const RenderBuffers& proj, const P
       if (shadows) {
         const float X = (x - view.cx) / view.fx * z, Y = (y - view.cy) / view.fy * z;
         const float Xp = X - b;
-        const int u = static_cast<int>(std::lround(view.fx * Xp / z + view.cx));
-        const int v = static_cast<int>(std::lround(view.fy * Y / z + view.cy));
+        const int u = static_cast<int>(LRoundHalfAway(view.fx * Xp / z + view.cx));
+        const int v = static_cast<int>(LRoundHalfAway(view.fy * Y / z + view.cy));
         if (u >= 0 && u < W && v >= 0 && v < H) {
           const float zp = proj.depth[static_cast<size_t>(v) * W + u];
           if (zp < z - (0.01f + 0.01f * z)) continue;
@@ -126,7 +158,7 @@ cv::Mat SimulateDepth(const RenderBuffers& r, const RenderBuffers& proj, const P
       }
       const double zm = MeasureDepth(z, o, &rng);
       if (zm <= 0) continue;
-      row[x] = static_cast<uint16_t>(std::min(65535.0, std::round(zm * 1000)));
+      row[x] = static_cast<uint16_t>(std::min(65535.0, RoundHalfAway(zm * 1000)));
     }
   }
   return out;
@@ -139,6 +171,11 @@ cv::Mat SimulateColour(const RenderBuffers& r, const SensorOptions& o, uint64_t 
     std::array<float, 4097> g{};
     for (int i = 0; i <= 4096; ++i) g[i] = 255.0f * std::pow(i / 4096.0f, 1.0f / 2.2f);
     return g;
+  }();
+  static const std::array<float, 4097> sqrt_gamma = [] {
+    std::array<float, 4097> s{};
+    for (int i = 0; i <= 4096; ++i) s[i] = std::sqrt(gamma[i]);
+    return s;
   }();
   const auto& normals = NormalTable();
   Rng rng(seed);
@@ -163,8 +200,8 @@ cv::Mat SimulateColour(const RenderBuffers& r, const SensorOptions& o, uint64_t 
         const float n = normals[bits & 4095];
         bits >>= 12;
         --left;
-        const float v = level + n * (read + shot * std::sqrt(level));
-        row[x][2 - c] = static_cast<uint8_t>(std::min(255.0f, std::max(0.0f, std::round(v))));
+        const float v = level + n * (read + shot * sqrt_gamma[idx]);
+        row[x][2 - c] = RoundToByte(v);
       }
     }
   }

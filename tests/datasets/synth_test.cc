@@ -215,6 +215,84 @@ TEST(SynthTest, DifficultFlagFollowsRenderedOcclusion) {
 }
 
 // Khoshelham & Elberink 2012: sigma_z = z^2 sigma_d / (f b), steps z^2 / (8 f b).
+void ExpectSameTruth(const std::vector<PersonView>& a, const std::vector<PersonView>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].person, b[k].person);
+    EXPECT_EQ(a[k].bbox, b[k].bbox);
+    EXPECT_EQ(a[k].upper_pixels, b[k].upper_pixels);
+    EXPECT_EQ(a[k].upper_visible, b[k].upper_visible);
+    EXPECT_EQ(a[k].head_pixels, b[k].head_pixels);
+    EXPECT_EQ(a[k].head_visible, b[k].head_visible);
+    EXPECT_EQ(a[k].annotated, b[k].annotated);
+    EXPECT_EQ(a[k].difficult, b[k].difficult);
+    for (int j = 0; j < kNumBodyJoints; ++j) {
+      EXPECT_EQ(a[k].joints[j].state, b[k].joints[j].state);
+      EXPECT_EQ(a[k].joints[j].uv, b[k].joints[j].uv);
+    }
+  }
+}
+
+// The per-person solo render restricted to the projected bounding box gives
+// exactly the truth of the reference whole-image path, for every person of
+// several frames (people partly outside the image included), and for a
+// camera so close that the near plane clips a person (whole-image fallback).
+TEST(SynthTest, BoundingBoxTruthMatchesFullImageReference) {
+  SynthOptions o = Demo();
+  GroupPlan plan;
+  ASSERT_TRUE(PlanGroup(o, 0, nullptr, &plan).ok());
+  RenderFrameOptions ref;
+  ref.full_image_truth = true;
+  int people = 0, clipped = 0;
+  const int n = static_cast<int>(plan.frames.size());
+  for (int i = 0; i < n; i += std::max(1, n / 8)) {
+    FrameResult fast, slow;
+    RenderFrame(o, plan, i, &fast);
+    RenderFrame(o, plan, i, &slow, ref);
+    ASSERT_EQ(fast.views.size(), slow.views.size());
+    for (size_t c = 0; c < fast.views.size(); ++c) {
+      ExpectSameTruth(fast.views[c].truth, slow.views[c].truth);
+      EXPECT_EQ(fast.views[c].render.label, slow.views[c].render.label);
+      EXPECT_EQ(0, cv::norm(fast.views[c].depth, slow.views[c].depth, cv::NORM_INF));
+      EXPECT_EQ(0, cv::norm(fast.views[c].colour, slow.views[c].colour, cv::NORM_INF));
+      for (const PersonView& pv : fast.views[c].truth) {
+        ++people;
+        clipped += pv.bbox[0] == 0 || pv.bbox[1] == 0 ||
+                   pv.bbox[0] + pv.bbox[2] == fast.views[c].render.width ||
+                   pv.bbox[1] + pv.bbox[3] == fast.views[c].render.height;
+      }
+    }
+  }
+  EXPECT_GT(people, 5);
+  std::printf("compared %d person views, %d touching the image border\n", people, clipped);
+
+  // A camera right in front of a person's chest: near-plane clipping.
+  FrameResult fr;
+  int i = 0;
+  for (; i < n; ++i) {
+    RenderFrame(o, plan, i, &fr);
+    if (!fr.people.empty()) break;
+  }
+  ASSERT_LT(i, n);
+  const PlacedPerson& p = fr.people[0];
+  CameraCalibration cam = plan.rig.cameras[0];
+  const Eigen::Vector3d chest = (p.joints[kNeck] + p.joints[kLeftHip] + p.joints[kRightHip]) / 3;
+  const Eigen::Vector3d pos = chest + Eigen::Vector3d(0.02, 0.0, 0.0);
+  const Eigen::Vector3d z = (chest + Eigen::Vector3d(-1, 0, 0) - pos).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  cam.cam_to_room.linear() << x, z.cross(x), z;
+  cam.cam_to_room.translation() = pos;
+  const PinholeView view = PinholeView::FromCalibration(cam);
+  ScreenRect rect;
+  EXPECT_FALSE(PersonScreenRect(fr.mesh, p.tri_first, p.tri_last, view, kPersonRectMargin, &rect));
+  RenderBuffers full, scratch;
+  full.Reset(view.width, view.height, true);
+  Rasterize(plan.static_mesh, view, &full);
+  Rasterize(fr.mesh, view, &full);
+  ExpectSameTruth(ComputeViewTruth(fr.mesh, fr.labels, fr.people, view, full, o.min_visible_pixels, &scratch),
+                  ComputeViewTruth(fr.mesh, fr.labels, fr.people, view, full, o.min_visible_pixels, &scratch, true));
+}
+
 TEST(SensorModelTest, DepthNoiseFollowsTheStructuredLightModel) {
   SensorOptions s;
   std::printf("   z [m]   step [mm]   model std [mm]   measured std [mm]   bias [mm]\n");
