@@ -51,18 +51,19 @@ Status ApplyOverride(const std::string& assignment, ConfigNode* root) {
   return Status::Ok();
 }
 
-namespace {
-// Resolves `value` against the directory of the file whose node set it.
-// Defaults (no node) resolve against the top-level config file.
-std::string ResolveAgainst(const ConfigNode& root, const std::string& key, const std::string& value,
-                           const std::string& top_file) {
+std::string ResolveConfigPath(const ConfigNode& root, const std::string& key, const std::string& value,
+                              const std::string& top_file) {
   if (value.empty() || fs::path(value).is_absolute()) return value;
-  const ConfigNode* n = root.Find(key);
-  std::string file = n ? n->location().file : top_file;
+  const ConfigNode* n = &root;
+  for (size_t at = 0; n && at <= key.size();) {
+    const size_t dot = std::min(key.find('.', at), key.size());
+    n = n->Find(key.substr(at, dot - at));
+    at = dot + 1;
+  }
+  const std::string file = n ? n->location().file : top_file;
   if (file.empty() || file[0] == '<') return fs::absolute(value).lexically_normal().string();
   return (fs::absolute(file).parent_path() / value).lexically_normal().string();
 }
-}  // namespace
 
 Status LoadPipelineConfig(const std::string& path, const std::vector<std::string>& overrides,
                           PipelineConfig* out) {
@@ -77,8 +78,8 @@ Status LoadPipelineConfig(const std::string& path, const std::vector<std::string
   if (cfg.recording.empty()) {
     return Status::Error(path + ": recording: missing (the recording folder to process)");
   }
-  cfg.workspace = ResolveAgainst(root, "workspace", cfg.workspace, path);
-  cfg.recording = ResolveAgainst(root, "recording", cfg.recording, path);
+  cfg.workspace = ResolveConfigPath(root, "workspace", cfg.workspace, path);
+  cfg.recording = ResolveConfigPath(root, "recording", cfg.recording, path);
   cfg.source_file = path;
   cfg.overrides = overrides;
   cfg.effective = root;

@@ -125,6 +125,14 @@ struct PipelineConfig {
 Status LoadPipelineConfig(const std::string& path, const std::vector<std::string>& overrides,
                           PipelineConfig* out);
 
+// `value` (a path read from key `key`, dotted: "dataset.root") resolved
+// against the directory of the file whose node set it (an included file's
+// value against that file); a default (no node) against `top_file`'s
+// directory, a --set override (no file) against the working directory.
+// Absolute or empty values are returned as is.
+std::string ResolveConfigPath(const ConfigNode& root, const std::string& key, const std::string& value,
+                              const std::string& top_file);
+
 // Applies one "a.b.c=value" override to a tree; the value is parsed as YAML.
 Status ApplyOverride(const std::string& assignment, ConfigNode* root);
 

@@ -9,7 +9,7 @@ workdir: ../../workspace/train/sv-ct-ihog-hdd-psi3d4
 dataset:
   root: ../../workspace/synth-sv-ct
   recordings: [day1, day2, day3, day4, day5, day6]
-  max_positive_frames: 400   # of ~1100 frames with a full pose in days 1-6
+  max_positive_frames: 300   # of ~1100 frames with a full pose in days 1-6
   max_negative_frames: 0     # every frame without people
   flip: true
 features:
@@ -22,8 +22,8 @@ schedule:
   part_negatives: 300
   joint_rounds: 3            # mine + QP with the clustered mixtures
   latent_rounds: 2           # relabel mixtures + mine + QP
-  mine_negative_frames: 60   # of the 241 frames without people, per round
-  mine_positive_frames: 30   # frames with people, regions away from them
+  mine_negative_frames: 50   # of the 241 frames without people, per round
+  mine_positive_frames: 25   # frames with people, regions away from them
   negatives_per_frame: 100
   mining_nms: 0.8
 evaluation:

@@ -22,7 +22,8 @@ Status ScoringPyramidFromFeatures(const features::FeaturePyramid& in, FeaturePyr
   for (const features::FeatureLevel& level : in.levels) {
     if (!level.computed) continue;
     const features::LevelGeometry& g = level.geometry;
-    const int rows = g.rows() - skip, cols = g.cols() - skip;
+    // Histogram cells 0 .. blocks - 1: the cells whose pixels are in the image.
+    const int rows = g.out_y + 2, cols = g.out_x + 2;
     if (rows <= 0 || cols <= 0) continue;
     FeatureLevel f = MakeFeatureLevel(rows, cols, dims, g.scale_x);
     float* dst = reinterpret_cast<float*>(f.cells.data);

@@ -7,13 +7,16 @@
 // whose pixels are [(c - pad + 1) cs, (c - pad + 2) cs) of the level image.
 // Part scoring's cell (r, c) is centred on image pixel
 // ((c + 0.5) cs / s - 0.5, ...) (feature_pyramid.h), i.e. it IS histogram
-// cell (r, c). So the scoring level is the padded grid from padded cell
-// (pad - 1, pad - 1) on: histogram cell 0 (FMP drops it: it is padding, with
-// the truncation feature set) to the end of the padding on the far side. The
-// pad - 1 padding cells before histogram cell 0 are dropped: a state there
-// would be centred outside the image; a template overhanging them reads
-// part scoring's zeros where FMP has the truncation feature 1 (only templates
-// centred on the outermost cell see the difference). The scale is the exact
+// cell (r, c). So the scoring level is the padded grid's histogram cells
+// 0 .. blocks - 1, padded cells (pad - 1 + r, pad - 1 + c): the cells whose
+// pixels lie in the image, the outer ring of them FMP's border ring (padding
+// features, truncation 1). The padding beyond is dropped: FMP lets parts sit
+// there (people cut by the image border), but no state outside the image has
+// a depth, and with the invalid-depth fill (state_space.h) a psi3D model
+// trained with them placed whole skeletons in the padding beyond the right
+// border (held-out PCK 0.2 % on sv-ct, every top detection at x > 640). A
+// template overhanging the level reads part scoring's zeros where FMP has
+// the truncation feature 1. The scale is the exact
 // width ratio scale_x (cell_grid.h), so cell centres land on the pixels the
 // features were computed from.
 //

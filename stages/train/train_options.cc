@@ -91,18 +91,6 @@ bool TrainPartsOptions::Check(std::string* why) const {
   return true;
 }
 
-namespace {
-std::string Resolve(const ConfigNode& root, std::initializer_list<const char*> keys, const std::string& value,
-                    const std::string& top_file) {
-  if (value.empty() || fs::path(value).is_absolute()) return value;
-  const ConfigNode* n = &root;
-  for (const char* k : keys) n = n ? n->Find(k) : nullptr;
-  std::string file = n ? n->location().file : top_file;
-  if (file.empty() || file[0] == '<') file = top_file;
-  return (fs::absolute(file).parent_path() / value).lexically_normal().string();
-}
-}  // namespace
-
 Status LoadTrainPartsOptions(const std::string& path, const std::vector<std::string>& overrides,
                              TrainPartsOptions* out) {
   ConfigNode root;
@@ -111,9 +99,9 @@ Status LoadTrainPartsOptions(const std::string& path, const std::vector<std::str
   TrainPartsOptions o;
   o.features.levels_per_octave = 5;  // FMP trains with model.interval = 5 (10 at test time)
   ORPOSE_RETURN_IF_ERROR(ReadOptions(root, "", &o));
-  o.output = Resolve(root, {"output"}, o.output, path);
-  o.dataset.root = Resolve(root, {"dataset", "root"}, o.dataset.root, path);
-  o.workdir = o.workdir.empty() ? o.output + ".work" : Resolve(root, {"workdir"}, o.workdir, path);
+  o.output = ResolveConfigPath(root, "output", o.output, path);
+  o.dataset.root = ResolveConfigPath(root, "dataset.root", o.dataset.root, path);
+  o.workdir = o.workdir.empty() ? o.output + ".work" : ResolveConfigPath(root, "workdir", o.workdir, path);
   *out = std::move(o);
   return Status::Ok();
 }

@@ -17,6 +17,7 @@
 #include "stages/features/features_stage.h"
 #include "stages/register_stages.h"
 #include "tests/pipeline/fixtures.h"
+#include "tests/stages/engine_test_util.h"
 
 namespace orpose {
 namespace {
@@ -194,20 +195,7 @@ TEST(FeaturesEngine, RunsAfterDepthDecodeAndIsCachedTheSecondTime) {
         << "  depth_decode: { median_window: 3 }\n"
         << "  features: { descriptors: [ihog, hdd, honv] }\n";
   }
-  StageRegistry registry;
-  RegisterStages(&registry);
-  ASSERT_TRUE(registry.Has("features"));
-  for (int pass = 0; pass < 2; ++pass) {
-    std::unique_ptr<Session> session;
-    Status st = Session::Open(root + "/pipeline.yaml", {}, registry, &session);
-    ASSERT_TRUE(st.ok()) << st.message();
-    RunReport report;
-    st = RunPipeline(*session, {}, &report);
-    ASSERT_TRUE(st.ok()) << st.message();
-    EXPECT_TRUE(report.ok());
-    EXPECT_EQ(report.results.size(), 8u);  // 2 stages x 2 views x 2 chunks
-    EXPECT_EQ(report.Count(pass == 0 ? ShardOutcome::kRan : ShardOutcome::kCached), 8);
-  }
+  testing_stages::ExpectRunThenCached(root + "/pipeline.yaml", 8);  // 2 stages x 2 views x 2 chunks
   int files = 0;
   for (const auto& e : fs::recursive_directory_iterator(root + "/ws/cache/features")) {
     if (e.path().extension() != ".exr") continue;

@@ -9,14 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
-#include "pipeline/runner.h"
-#include "pipeline/session.h"
 #include "stages/features/feature_set.h"
 #include "stages/part_scoring/feature_adapter.h"
 #include "stages/pose3dps/model_io.h"
 #include "stages/pose3dps/synthetic_model.h"
-#include "stages/register_stages.h"
 #include "tests/pipeline/fixtures.h"
+#include "tests/stages/engine_test_util.h"
 
 namespace orpose {
 namespace {
@@ -49,8 +47,9 @@ TEST(FeatureAdapter, ScoringCellIsTheHistogramCellWithTheSameCentre) {
     const features::LevelGeometry& g = f.geometry;
     const FeatureLevel& s = out.levels[l];
     EXPECT_DOUBLE_EQ(s.scale, g.scale_x);
-    EXPECT_EQ(s.rows(), g.rows() - (pyr.pad - 1));
-    EXPECT_EQ(s.cols(), g.cols() - (pyr.pad - 1));
+    EXPECT_EQ(s.rows(), g.out_y + 2);  // histogram cells: the cells inside the image
+    EXPECT_EQ(s.cols(), g.out_x + 2);
+    EXPECT_LE((s.cols() - 0.5) * 6 / s.scale - 0.5, 160 + 6 / s.scale) << "no cell centre beyond the image";
     // Scoring cell (r, c) is centred on ((c + 0.5) cs / s - 0.5); the
     // features' padded cell (r + pad - 1, c + pad - 1) is histogram cell
     // (r, c), whose level pixels are [c cs, (c + 1) cs): the same centre.
@@ -115,21 +114,7 @@ TEST(Pose3dpsEngine, FourStagesRunThroughTheEngineAndAreCachedTheSecondTime) {
         << "  part_scoring: { model: " << root << "/model.json }\n"
         << "  pose3dps: { model: " << root << "/model.json, threshold: -1.0e9, max_candidates: 5 }\n";
   }
-  StageRegistry registry;
-  RegisterStages(&registry);
-  ASSERT_TRUE(registry.Has("part_scoring"));
-  ASSERT_TRUE(registry.Has("pose3dps"));
-  for (int pass = 0; pass < 2; ++pass) {
-    std::unique_ptr<Session> session;
-    Status st = Session::Open(root + "/pipeline.yaml", {}, registry, &session);
-    ASSERT_TRUE(st.ok()) << st.message();
-    RunReport report;
-    st = RunPipeline(*session, {}, &report);
-    ASSERT_TRUE(st.ok()) << st.message();
-    EXPECT_TRUE(report.ok());
-    EXPECT_EQ(report.results.size(), 16u);  // 4 stages x 2 views x 2 chunks
-    EXPECT_EQ(report.Count(pass == 0 ? ShardOutcome::kRan : ShardOutcome::kCached), 16);
-  }
+  testing_stages::ExpectRunThenCached(root + "/pipeline.yaml", 16);  // 4 stages x 2 views x 2 chunks
   int files = 0;
   for (const auto& e : fs::recursive_directory_iterator(root + "/ws/cache/pose3dps")) {
     if (e.path().extension() != ".json" || e.path().filename().string().rfind("frame_", 0) != 0) continue;

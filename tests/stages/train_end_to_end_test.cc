@@ -12,7 +12,11 @@
 #include "datasets/synth_config.h"
 #include "io/atomic_file.h"
 #include "stages/pose3dps/model_io.h"
+#include "stages/train/examples.h"
+#include "stages/train/mining.h"
+#include "stages/train/mixtures.h"
 #include "stages/train/trainer.h"
+#include "stages/train/training_data.h"
 #include "tests/pipeline/fixtures.h"
 
 namespace orpose::train {
@@ -103,6 +107,67 @@ TEST(TrainParts, StoppedAndResumedGivesTheSameModelAsOneRun) {
   ASSERT_TRUE(ReadFileToString(oa.output, &ma).ok());
   ASSERT_TRUE(ReadFileToString(ob.output, &mb).ok());
   EXPECT_EQ(ma, mb);
+}
+
+// #5's synthetic sanity check: a hand-built model whose templates are the
+// features of a rendered person (one mixture, means at the person's own
+// offsets) finds that person again, with psi2D and psi3D^4.
+TEST(HandBuiltModel, TemplatesFromARenderedPersonRecoverThatPerson) {
+  DatasetOptions d;
+  d.root = MakeDataset();
+  std::unique_ptr<Dataset> data;
+  ASSERT_TRUE(Dataset::Open(d, &data, {"day1"}).ok());
+  features::FeatureOptions fo;
+  fo.descriptors = {"ihog", "hdd"};
+  fo.levels_per_octave = 5;
+  ModelShapeOptions shape;
+  shape.mixtures = 1;
+  int tested = 0;
+  for (const FrameEntry& e : data->frames()) {
+    if (e.poses.empty() || tested >= 2) continue;
+    LoadedFrame frame;
+    FeaturePyramid pyr;
+    ASSERT_TRUE(LoadFrame(*data, e, false, &frame).ok());
+    ASSERT_TRUE(FramePyramid(frame, fo, &pyr).ok());
+    const std::vector<PositiveExample> pos = ExtractPositives(frame, pyr, shape, 10, {});
+    if (pos.empty() || !pos[0].has_3d()) continue;
+    ++tested;
+    for (const char* pairwise : {"psi2d", "psi3d_4"}) {
+      shape.pairwise = pairwise;
+      MixtureAssignment mix;
+      mix.labels.assign(1, std::vector<int>(kNumJoints, 0));
+      Pose3dpsModel model =
+          MakeModelShape({pos[0]}, mix, MvorTreeParents(), shape, pyr.descriptors, pyr.feature_dims, pyr.cell_size);
+      const int len = shape.filter_cells * shape.filter_cells * pyr.feature_dims;
+      for (int j = 0; j < kNumJoints; ++j) {
+        const float* patch = pos[0].patches.data() + static_cast<size_t>(j) * len;
+        double mean = 0;
+        for (int i = 0; i < len; ++i) mean += patch[i];
+        mean /= len;
+        MixtureModel& m = model.parts[j].mixtures[0];
+        for (int i = 0; i < len; ++i) m.filter[i] = static_cast<float>(patch[i] - mean);
+        if (model.parts[j].parent < 0) continue;
+        for (size_t k = 0; k < m.deformation.size(); ++k) {
+          if (m.deformation[k] < 0) m.deformation[k] = -0.05;  // the quadratic terms
+        }
+        if (model.pairwise == PairwiseType::kPsi3D4) m.deformation[0] = -2.0;  // |d3D| (metres)
+      }
+      InferOptions infer;
+      infer.detection.threshold = -1e9;
+      std::vector<SkeletonCandidate> found;
+      ASSERT_TRUE(DetectFrame(model, frame, fo, infer, &found).ok());
+      ASSERT_FALSE(found.empty());
+      const SkeletonCandidate& best = found[0];
+      EXPECT_EQ(best.level, pos[0].level) << pairwise;
+      int near = 0;
+      for (int j = 0; j < kNumJoints; ++j) {
+        near += std::abs(best.joints[j].cell_row - pos[0].row[j]) <= 1 &&
+                std::abs(best.joints[j].cell_col - pos[0].col[j]) <= 1;
+      }
+      EXPECT_GE(near, 9) << pairwise << ": joints within one cell of the person's";
+    }
+  }
+  EXPECT_EQ(tested, 2);
 }
 
 }  // namespace
