@@ -12,5 +12,10 @@ if(ORPOSE_BUILD_BENCHMARKS)
   target_link_libraries(orpose_bench_pose3dps PRIVATE orpose_stage_pose3dps)
   target_compile_options(orpose_bench_pose3dps PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
+# The window-scan messages (window_messages.h): the fast exact psi3d path.
+target_sources(orpose_stage_pose3dps PRIVATE window_messages.cc)
 # Skeleton overlays drawn by the pose3dps stage (overlay.h).
 target_sources(orpose_stage_pose3dps PRIVATE overlay.cc)
+# No fused multiply-add contraction in the kernels (AVX-512 implies FMA):
+# the vector and scalar paths must round alike to agree bit for bit.
+set_source_files_properties(window_messages.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

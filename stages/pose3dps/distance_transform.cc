@@ -14,24 +14,31 @@ inline double Term(double f, double lin, double quad, double u) { return f + lin
 
 void Gdt1D(const double* f, int n, double lin, double quad, double shift, double* out, int* arg, int* v,
            double* z) {
+  std::vector<double> key(n);
+  Gdt1D(f, n, lin, quad, shift, out, arg, v, z, key.data());
+}
+
+void Gdt1D(const double* f, int n, double lin, double quad, double shift, double* out, int* arg, int* v,
+           double* z, double* key) {
   ORPOSE_CHECK(quad < 0);
   const double c = -quad;
-  // h(q) + c q^2 with h(q) = -f(q) - lin q: the parabola "height" term.
-  auto key = [&](int q) { return -f[q] - lin * q + c * double(q) * q; };
+  // h(q) + c q^2 with h(q) = -f(q) - lin q: the parabola "height" term,
+  // key[k] for the parabola v[k] of the envelope.
   int k = -1;
   for (int q = 0; q < n; ++q) {
     if (f[q] == -kInf) continue;
+    const double kq = -f[q] - lin * q + c * double(q) * q;
     if (k < 0) {
       k = 0;
       v[0] = q;
+      key[0] = kq;
       z[0] = -kInf;
       z[1] = kInf;
       continue;
     }
-    const double kq = key(q);
     double s = 0;
     while (true) {
-      s = (kq - key(v[k])) / (2 * c * (q - v[k]));
+      s = (kq - key[k]) / (2 * c * (q - v[k]));
       if (s <= z[k]) {
         --k;  // never below 0: z[0] = -inf
       } else {
@@ -40,6 +47,7 @@ void Gdt1D(const double* f, int n, double lin, double quad, double shift, double
     }
     ++k;
     v[k] = q;
+    key[k] = kq;
     z[k] = s;
     z[k + 1] = kInf;
   }
@@ -61,23 +69,51 @@ void Gdt1D(const double* f, int n, double lin, double quad, double shift, double
 }
 
 void Gdt2D(const double* f, int rows, int cols, const Gdt2DParams& w, double* out, int* arg) {
+  Gdt2DScratch scratch;
+  Gdt2D(f, rows, cols, w, out, arg, &scratch);
+}
+
+void Gdt2D(const double* f, int rows, int cols, const Gdt2DParams& w, double* out, int* arg, Gdt2DScratch* sc) {
   const int n = rows > cols ? rows : cols;
-  std::vector<int> v(n), col_arg(static_cast<size_t>(rows) * cols), tmp_arg(n);
-  std::vector<double> z(n + 1), tmp(static_cast<size_t>(rows) * cols), line(n), line_out(n);
-  // Pass 1: along each row (the column displacement dc).
-  for (int r = 0; r < rows; ++r) {
-    Gdt1D(f + static_cast<size_t>(r) * cols, cols, w.wc1, w.wc2, w.ac, tmp.data() + static_cast<size_t>(r) * cols,
-          col_arg.data() + static_cast<size_t>(r) * cols, v.data(), z.data());
+  const size_t L = static_cast<size_t>(rows) * cols;
+  if (sc->v.size() < size_t(n)) {
+    sc->v.resize(n);
+    sc->line_arg.resize(n);
+    sc->z.resize(n + 1);
+    sc->key.resize(n);
+    sc->line.resize(n);
+    sc->line_out.resize(n);
   }
-  // Pass 2: along each column (the row displacement dr).
+  if (sc->tmp.size() < L) {
+    sc->tmp.resize(L);
+    sc->col_arg.resize(L);
+  }
+  int* v = sc->v.data();
+  int* line_arg = sc->line_arg.data();
+  double* z = sc->z.data();
+  double* key = sc->key.data();
+  double* line_out = sc->line_out.data();
+  // Pass 1 along each row (the column displacement dc), stored transposed
+  // (tmp[c * rows + r]) so that pass 2 reads each column contiguously.
+  double* tmp = sc->tmp.data();
+  int* col_arg = sc->col_arg.data();  // transposed like tmp
+  for (int r = 0; r < rows; ++r) {
+    Gdt1D(f + static_cast<size_t>(r) * cols, cols, w.wc1, w.wc2, w.ac, line_out, line_arg, v, z, key);
+    for (int c = 0; c < cols; ++c) {
+      tmp[static_cast<size_t>(c) * rows + r] = line_out[c];
+      col_arg[static_cast<size_t>(c) * rows + r] = line_arg[c];
+    }
+  }
+  // Pass 2 along each column (the row displacement dr).
   for (int c = 0; c < cols; ++c) {
-    for (int r = 0; r < rows; ++r) line[r] = tmp[static_cast<size_t>(r) * cols + c];
-    Gdt1D(line.data(), rows, w.wr1, w.wr2, w.ar, line_out.data(), tmp_arg.data(), v.data(), z.data());
+    const double* col = tmp + static_cast<size_t>(c) * rows;
+    const int* carg = col_arg + static_cast<size_t>(c) * rows;
+    Gdt1D(col, rows, w.wr1, w.wr2, w.ar, line_out, line_arg, v, z, key);
     for (int r = 0; r < rows; ++r) {
       out[static_cast<size_t>(r) * cols + c] = line_out[r];
       if (arg) {
-        const int rq = tmp_arg[r];
-        arg[static_cast<size_t>(r) * cols + c] = rq < 0 ? -1 : rq * cols + col_arg[static_cast<size_t>(rq) * cols + c];
+        const int rq = line_arg[r];
+        arg[static_cast<size_t>(r) * cols + c] = rq < 0 ? -1 : rq * cols + carg[rq];
       }
     }
   }

@@ -21,6 +21,11 @@ namespace orpose {
 // `v` and `z` are scratch of n and n + 1 entries.
 void Gdt1D(const double* f, int n, double lin, double quad, double shift, double* out, int* arg,
            int* v, double* z);
+// The same with `key` (n entries) scratch for the parabolas' heights: each
+// height is computed once instead of at every envelope comparison (the
+// values compared, and so every decision, are the same).
+void Gdt1D(const double* f, int n, double lin, double quad, double shift, double* out, int* arg,
+           int* v, double* z, double* key);
 
 // 2D on a rows x cols grid (row-major): the psi_2D message
 //   out[p] = max_q f[q] + wc1*uc + wc2*uc^2 + wr1*ur + wr2*ur^2,
@@ -33,6 +38,17 @@ struct Gdt2DParams {
   double ac = 0, ar = 0;     // mean displacement (cells)
 };
 void Gdt2D(const double* f, int rows, int cols, const Gdt2DParams& params, double* out, int* arg);
+
+// Scratch for Gdt2D, grown as needed and reused: a psi_2D message is 9 edges
+// x K mixtures of Gdt2D per level, and allocating (and page-faulting) the
+// temporaries per call cost more than the transform itself (profiled: 60 %
+// of the psi2d time was malloc and page faults).
+struct Gdt2DScratch {
+  std::vector<int> v, col_arg, line_arg;
+  std::vector<double> z, key, tmp, line, line_out;
+};
+void Gdt2D(const double* f, int rows, int cols, const Gdt2DParams& params, double* out, int* arg,
+           Gdt2DScratch* scratch);
 
 // Brute-force references (O(n^2), O((rows*cols)^2)) for the tests; first
 // maximiser wins.

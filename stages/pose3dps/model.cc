@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <set>
+#include <sstream>
 
 #include "io/joints.h"
 
@@ -34,6 +35,12 @@ std::vector<int> Pose3dpsModel::PostOrder() const {
 }
 
 namespace {
+std::string Number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 bool AllFinite(const std::vector<double>& v) {
   for (double x : v) {
     if (!std::isfinite(x)) return false;
@@ -49,6 +56,9 @@ Status Pose3dpsModel::Validate() const {
   if (!(max_dist_3d_m > 0) || !std::isfinite(max_dist_3d_m)) {
     return Status::Error("max_dist_3d_m: must be a positive number of metres");
   }
+  if (!(model_height_px >= 0) || !std::isfinite(model_height_px)) {
+    return Status::Error("model_height_px: must be a non-negative number of pixels (0 = unknown)");
+  }
   std::set<std::string> names;
   int roots = 0;
   const int dims = PsiDims(pairwise);
@@ -63,6 +73,14 @@ Status Pose3dpsModel::Validate() const {
     roots += p.parent < 0;
     if (p.filter_rows <= 0 || p.filter_cols <= 0) return Status::Error(at + ".filter_size: must be positive");
     if (p.mixtures.empty()) return Status::Error(at + ".mixtures: a part needs at least one mixture");
+    if (p.max_length_m != 0) {
+      if (!std::isfinite(p.max_length_m) || p.max_length_m < 0 || p.max_length_m > max_dist_3d_m) {
+        return Status::Error(at + ".max_length_m: must be in (0, max_dist_3d_m = " + Number(max_dist_3d_m) +
+                             "] metres, or 0 for max_dist_3d_m");
+      }
+      if (p.parent < 0) return Status::Error(at + ".max_length_m: the root part has no edge to a parent");
+      if (!IsPsi3D(pairwise)) return Status::Error(at + ".max_length_m: psi2d has no 3D part length");
+    }
     const size_t filter_len = static_cast<size_t>(p.filter_rows) * p.filter_cols * feature_dims;
     for (int k = 0; k < p.num_mixtures(); ++k) {
       const MixtureModel& m = p.mixtures[k];

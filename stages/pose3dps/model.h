@@ -33,6 +33,14 @@ struct PartModel {
   std::vector<MixtureModel> mixtures;
   // b_ij^{t_i,t_j}: cooccurrence[t_child][t_parent] (non-root parts only).
   std::vector<std::vector<double>> cooccurrence;
+  // The longest allowed length of the edge to the parent (metres, 3D types):
+  // a child state farther than this from the parent state is not allowed,
+  // exactly as maxDist3D cuts every edge in Alg. 5.1 line 8 (strictly less).
+  // 0 = the model's max_dist_3d_m. At most max_dist_3d_m (the neighbourhood
+  // map of Alg. 5.1 is built once for the longest part). A forearm is not
+  // 0.9 m long: a per-edge bound keeps the model exact as defined and lets
+  // the messages (eq. 5.9) scan only the ball of that edge.
+  double max_length_m = 0;
 
   int num_mixtures() const { return static_cast<int>(mixtures.size()); }
 };
@@ -44,7 +52,18 @@ struct Pose3dpsModel {
   int cell_size = 6;                     // pixels per cell side (§5.3.2)
   PairwiseType pairwise = PairwiseType::kPsi2D;
   double max_dist_3d_m = 0.9;            // maxDist3D of Alg. 5.1: the longest allowed part (metres)
+  // Height in level pixels of the person the part templates match (the
+  // features stage's depth-guided pyramid, pyramid.h); 0 = unknown. Used
+  // only by InferOptions::gating (infer_frame.h).
+  double model_height_px = 0;
   std::vector<PartModel> parts;
+
+  // The longest allowed 3D length of the edge from `part` to its parent:
+  // parts[part].max_length_m, or max_dist_3d_m when that is 0.
+  double EdgeMaxLength(int part) const {
+    const double l = parts[part].max_length_m;
+    return l > 0 ? l : max_dist_3d_m;
+  }
 
   int num_parts() const { return static_cast<int>(parts.size()); }
   // The part whose parent is -1 (Validate ensures exactly one).
@@ -57,7 +76,9 @@ struct Pose3dpsModel {
   // tree, at least one mixture per part, filter sizes, per-mixture
   // deformation sizes, co-occurrence shapes, finite numbers, and for psi2d
   // negative quadratic weights (w[1], w[3] < 0: the generalised distance
-  // transform needs a concave deformation, as FMP's learning enforces).
+  // transform needs a concave deformation, as FMP's learning enforces);
+  // max_length_m in [0, max_dist_3d_m], 0 for the root and for psi2d (no
+  // 3D length); model_height_px finite and >= 0.
   // Messages name the field ("parts[3].mixtures[2].deformation").
   Status Validate() const;
 };

@@ -84,9 +84,13 @@ std::set<std::string> RequiredMeanKeys(PairwiseType t) {
   return {};
 }
 
-bool ReadPart(Reader& r, const json& jp, const std::string& at, const Pose3dpsModel& model, PartModel* part,
-              std::string* parent_name) {
-  if (!r.Keys(jp, at, {"joint", "parent", "filter_size", "mixtures", "cooccurrence"})) return false;
+bool ReadPart(Reader& r, const json& jp, const std::string& at, const Pose3dpsModel& model, int version,
+              PartModel* part, std::string* parent_name) {
+  if (!r.Keys(jp, at, {"joint", "parent", "filter_size", "mixtures", "cooccurrence", "max_length_m"})) return false;
+  if (jp.contains("max_length_m")) {
+    if (version < 2) return r.Fail(at + ".max_length_m", "needs format version 2, the file is version 1");
+    if (!r.Num(jp, at, "max_length_m", &part->max_length_m)) return false;
+  }
   if (!r.Str(jp, at, "joint", &part->joint)) return false;
   if (JointIndex(part->joint) < 0) return r.Fail(at + ".joint", "'" + part->joint + "' is not an MVOR joint name");
   const json* parent = r.Get(jp, at, "parent");
@@ -158,16 +162,26 @@ json MeanToJson(const DisplacementMean& a) {
               {"ay_m", a.ay},     {"az_m", a.az},     {"length_m", a.length}};
 }
 
+// The lowest version that holds the model (model_io.h "Versions").
+int VersionFor(const Pose3dpsModel& model) {
+  if (model.model_height_px != 0) return 2;
+  for (const PartModel& p : model.parts) {
+    if (p.max_length_m != 0) return 2;
+  }
+  return 1;
+}
+
 json ToJson(const Pose3dpsModel& model) {
   json j;
   j["format"] = kModelFormatName;
-  j["version"] = kModelFormatVersion;
+  j["version"] = VersionFor(model);
   j["name"] = model.name;
   j["descriptors"] = model.descriptors;
   j["feature_dims"] = model.feature_dims;
   j["cell_size"] = model.cell_size;
   j["pairwise"] = PairwiseTypeName(model.pairwise);
   j["max_dist_3d_m"] = model.max_dist_3d_m;
+  if (model.model_height_px != 0) j["model_height_px"] = model.model_height_px;
   json parts = json::array();
   for (const PartModel& p : model.parts) {
     json jp;
@@ -185,6 +199,7 @@ json ToJson(const Pose3dpsModel& model) {
     }
     jp["mixtures"] = std::move(mixtures);
     if (p.parent >= 0) jp["cooccurrence"] = p.cooccurrence;
+    if (p.max_length_m != 0) jp["max_length_m"] = p.max_length_m;
     parts.push_back(std::move(jp));
   }
   j["parts"] = std::move(parts);
@@ -202,7 +217,7 @@ Status ParseModelJson(const std::string& text, const std::string& source, Pose3d
   int version = 0;
   auto fail = [&]() { return Status::Error(r.err); };
   if (!r.Keys(j, "", {"format", "version", "name", "descriptors", "feature_dims", "cell_size", "pairwise",
-                      "max_dist_3d_m", "parts"}) ||
+                      "max_dist_3d_m", "model_height_px", "parts"}) ||
       !r.Str(j, "", "format", &format)) {
     return fail();
   }
@@ -210,9 +225,14 @@ Status ParseModelJson(const std::string& text, const std::string& source, Pose3d
     return Status::Error("model '" + source + "': format: expected '" + kModelFormatName + "', got '" + format + "'");
   }
   if (!r.Int(j, "", "version", &version)) return fail();
-  if (version != kModelFormatVersion) {
-    return Status::Error("model '" + source + "': version: this build reads version " +
-                         std::to_string(kModelFormatVersion) + ", the file is version " + std::to_string(version));
+  if (version < kModelFormatMinVersion || version > kModelFormatVersion) {
+    return Status::Error("model '" + source + "': version: this build reads versions " +
+                         std::to_string(kModelFormatMinVersion) + " to " + std::to_string(kModelFormatVersion) +
+                         ", the file is version " + std::to_string(version));
+  }
+  if (j.contains("model_height_px")) {
+    if (version < 2) return Status::Error("model '" + source + "': model_height_px: needs format version 2, the file is version 1");
+    if (!r.Num(j, "", "model_height_px", &m.model_height_px)) return fail();
   }
   if (!r.Str(j, "", "name", &m.name, false) || !r.Int(j, "", "feature_dims", &m.feature_dims) ||
       !r.Int(j, "", "cell_size", &m.cell_size) || !r.Str(j, "", "pairwise", &pairwise) ||
@@ -237,7 +257,7 @@ Status ParseModelJson(const std::string& text, const std::string& source, Pose3d
   for (size_t i = 0; i < parts->size(); ++i) {
     PartModel p;
     std::string parent_name;
-    if (!ReadPart(r, (*parts)[i], "parts[" + std::to_string(i) + "]", m, &p, &parent_name)) return fail();
+    if (!ReadPart(r, (*parts)[i], "parts[" + std::to_string(i) + "]", m, version, &p, &parent_name)) return fail();
     m.parts.push_back(std::move(p));
     parent_names.push_back(parent_name);
   }

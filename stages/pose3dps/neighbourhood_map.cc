@@ -10,18 +10,21 @@ namespace orpose {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Range of a/z over a ball of radius R centred at (a0, z0) in the (a, z)
-// plane: the tangent cone from the origin.
+// Range of a/z over a ball of radius R centred at (a0, z0), z0 > 0, in the
+// (a, z) plane: the tangent cone from the origin (header comment), in closed
+// form. t -+ half reaches -+pi/2 exactly when cos(t -+ half) = (z0 m +- a0 R)
+// / d^2 reaches 0: the side is then unbounded.
 void ConeRange(double a0, double z0, double R, double* lo, double* hi) {
-  const double d = std::hypot(a0, z0);
-  if (d <= R) {
+  const double d2 = a0 * a0 + z0 * z0;
+  if (!(d2 > R * R)) {
     *lo = -kInf;
     *hi = kInf;
     return;
   }
-  const double t = std::atan2(a0, z0), half = std::asin(R / d);
-  *lo = t - half <= -M_PI / 2 ? -kInf : std::tan(t - half);
-  *hi = t + half >= M_PI / 2 ? kInf : std::tan(t + half);
+  const double m = std::sqrt(d2 - R * R);
+  const double den_lo = z0 * m + a0 * R, den_hi = z0 * m - a0 * R;
+  *lo = den_lo > 0 ? (a0 * m - R * z0) / den_lo : -kInf;
+  *hi = den_hi > 0 ? (a0 * m + R * z0) / den_hi : kInf;
 }
 
 // Cells whose centre pixel lies in [p_lo, p_hi], one cell of margin for
@@ -32,8 +35,10 @@ void CellRange(double p_lo, double p_hi, double stride, int n, int* lo, int* hi)
   *hi = b >= n ? n - 1 : std::min(n - 1, static_cast<int>(std::floor(b)) + 1);
 }
 
-void Window(const StateSpace& ss, const PinholeCamera& cam, double R, SearchWindow mode, int s, int* r0, int* r1,
-            int* c0, int* c1) {
+}  // namespace
+
+void SearchBox(const StateSpace& ss, const PinholeCamera& cam, double R, SearchWindow mode, int s, int* r0, int* r1,
+               int* c0, int* c1) {
   if (mode == SearchWindow::kThesis) {  // eq. 5.10
     const int r = s / ss.cols, c = s % ss.cols;
     const double rad_u = R * cam.fx / ss.z[s], rad_v = R * cam.fy / ss.z[s];
@@ -60,8 +65,6 @@ void Window(const StateSpace& ss, const PinholeCamera& cam, double R, SearchWind
   CellRange(v_lo, v_hi, ss.stride_px, ss.rows, r0, r1);
 }
 
-}  // namespace
-
 NeighbourhoodMap BuildNeighbourhoodMap(const StateSpace& ss, const PinholeCamera& cam, double R,
                                        SearchWindow mode, int threads) {
   const int L = ss.size();
@@ -77,7 +80,7 @@ NeighbourhoodMap BuildNeighbourhoodMap(const StateSpace& ss, const PinholeCamera
         const size_t before = nb[b].size();
         if (ss.valid(s)) {
           int r0, r1, c0, c1;
-          Window(ss, cam, R, mode, s, &r0, &r1, &c0, &c1);  // getCandidates
+          SearchBox(ss, cam, R, mode, s, &r0, &r1, &c0, &c1);  // getCandidates
           for (int r = r0; r <= r1; ++r) {
             for (int c = c0; c <= c1; ++c) {
               const int n = r * ss.cols + c;

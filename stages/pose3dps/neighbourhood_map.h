@@ -17,13 +17,22 @@
 // the tangent cone from the camera centre, x/z in
 // [tan(t - a), tan(t + a)] with t = atan2(x, z), a = asin(R / hypot(x, z))
 // (likewise for y), unbounded when the ball reaches the camera plane; mapped
-// through K to pixels and to cells. kThesis is eq. 5.10 as written (radius
+// through K to pixels and to cells. The tangents are evaluated in closed
+// form, tan(t -+ a) = (x m -+ R z) / (z m +- x R) with m = sqrt(x^2 + z^2 -
+// R^2), one square root instead of atan2, asin and two tan: the window is
+// computed per state and per edge length by the messages (window_messages.h),
+// where the trigonometric form cost as much as a short edge's scan. kThesis is eq. 5.10 as written (radius
 // R*fx/z by R*fy/z pixels), kept for comparison (the tests count its misses).
 //
 // Neighbours are stored in increasing state index (row-major), not sorted by
 // distance as Alg. 5.1 line 4 does: max-sum over all neighbours needs no
 // order, and index order makes the first maximiser the same as a brute-force
 // scan's. A state is its own neighbour (distance 0).
+//
+// The map serves the reference message path (MessageNeighbourhood) and the
+// tests; inference uses the window scan (window_messages.h), which evaluates
+// getCandidates (SearchBox) per state and per edge length instead of storing
+// the pairs, with the same candidates and results.
 #pragma once
 
 #include <cstdint>
@@ -51,6 +60,13 @@ inline double StateDistance(const StateSpace& ss, int a, int b) {
 
 NeighbourhoodMap BuildNeighbourhoodMap(const StateSpace& ss, const PinholeCamera& cam, double max_dist_3d_m,
                                        SearchWindow window = SearchWindow::kExact, int threads = 1);
+
+// getCandidates of Alg. 5.1 for one valid state s: the rows [*r0, *r1] and
+// columns [*c0, *c1] of the cells that may hold a state within `radius` of
+// s (kExact: every one does, with a margin cell; kThesis: eq. 5.10's box).
+// The map above and the window-scan messages (window_messages.h) use it.
+void SearchBox(const StateSpace& ss, const PinholeCamera& cam, double radius, SearchWindow window, int s, int* r0,
+               int* r1, int* c0, int* c1);
 
 // All pairs (O(L^2)), for the tests.
 NeighbourhoodMap BuildNeighbourhoodMapBrute(const StateSpace& ss, double max_dist_3d_m);

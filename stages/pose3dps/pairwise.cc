@@ -62,4 +62,48 @@ double DeformationScore(PairwiseType type, const double* w, const Displacement& 
   return s;
 }
 
+DeformationTerms DeformationTerms::Make(PairwiseType type, const double* w, const DisplacementMean& m) {
+  DeformationTerms t;
+  // w1 (d - a) + w2 (d - a)^2 = w2 d^2 + (w1 - 2 w2 a) d + (w2 a^2 - w1 a).
+  auto axis = [&t](double w1, double w2, double a, double* lin, double* quad) {
+    *quad = w2;
+    *lin = w1 - 2 * w2 * a;
+    t.c += w2 * a * a - w1 * a;
+  };
+  switch (type) {
+    case PairwiseType::kPsi2D: break;
+    case PairwiseType::kPsi3D1:  // [dx, dx^2, dy, dy^2, dz, dz^2]
+      axis(w[0], w[1], m.ax, &t.x1, &t.x2);
+      axis(w[2], w[3], m.ay, &t.y1, &t.y2);
+      axis(w[4], w[5], m.az, &t.z1, &t.z2);
+      break;
+    case PairwiseType::kPsi3D2:  // [|d3D|, dx, dx^2, dy, dy^2, dz, dz^2]
+      t.w_len = w[0];
+      t.len = m.length;
+      axis(w[1], w[2], m.ax, &t.x1, &t.x2);
+      axis(w[3], w[4], m.ay, &t.y1, &t.y2);
+      axis(w[5], w[6], m.az, &t.z1, &t.z2);
+      break;
+    case PairwiseType::kPsi3D3:  // [|d3D|, dx, dy, dz]: w (d - a) = w d - w a
+      t.w_len = w[0];
+      t.len = m.length;
+      t.x1 = w[1];
+      t.y1 = w[2];
+      t.z1 = w[3];
+      t.c = -(w[1] * m.ax + w[2] * m.ay + w[3] * m.az);
+      break;
+    case PairwiseType::kPsi3D4:  // [|d3D|, dc, dc^2, dr, dr^2]
+      t.w_len = w[0];
+      t.len = m.length;
+      t.wc1 = w[1];
+      t.wc2 = w[2];
+      t.ac = m.ac;
+      t.wr1 = w[3];
+      t.wr2 = w[4];
+      t.ar = m.ar;
+      break;
+  }
+  return t;
+}
+
 }  // namespace orpose

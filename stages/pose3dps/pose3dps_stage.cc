@@ -38,6 +38,10 @@ bool Pose3dpsOptions::Check(std::string* why) const {
     *why = "model: a model file is required";
     return false;
   }
+  if (person_height_m.size() != 2 || !(person_height_m[0] > 0) || person_height_m[1] < person_height_m[0]) {
+    *why = "person_height_m: expected [shortest, tallest] in metres, 0 < shortest <= tallest";
+    return false;
+  }
   return true;
 }
 
@@ -62,6 +66,13 @@ ShardSummary Pose3dpsStage::Run(StageContext& ctx, const ShardId& shard) {
   opt.states.fill_radius_cells = options_.fill_radius_cells;
   opt.window = options_.search_window == "thesis" ? SearchWindow::kThesis : SearchWindow::kExact;
   opt.threads = ctx.threads();
+  opt.gating.enabled = options_.depth_gating;
+  opt.gating.person_min_m = options_.person_height_m[0];
+  opt.gating.person_max_m = options_.person_height_m[1];
+  if (options_.depth_gating && !(model.model_height_px > 0)) {
+    return ShardSummary::Failed("depth_gating: the model '" + options_.model +
+                                "' has no model_height_px (the person height its templates match)");
+  }
   const std::vector<std::string> score_dirs = ctx.InputDirs("part_scoring");
   const std::vector<std::string> depth_dirs = ctx.InputDirs("depth_decode");
   ShardSummary s;

@@ -27,6 +27,8 @@ struct Pose3dpsOptions {
   int fill_radius_cells = 2;      // invalid-depth fallback radius (state_space.h); 0 = exclude
   std::string search_window = "exact";  // exact | thesis (eq. 5.10 as written; may miss pairs)
   int overlay_people = 0;         // > 0: also write frame_<group>.jpg with the best this many drawn (overlay.h)
+  bool depth_gating = false;      // states whose depth calls for another scale are left out (infer_frame.h)
+  std::vector<double> person_height_m = {1.4, 2.0};  // depth gating: person heights to find
 
   void Describe(OptionsDescriber& d) {
     d.Field("model", &model, "3DPS model file (JSON, stages/pose3dps/model_io.h)");
@@ -40,6 +42,9 @@ struct Pose3dpsOptions {
             "cells without depth take the median of measured cells within this radius; 0 = excluded").Range(0, 50);
     d.Field("search_window", &search_window, "Alg. 5.1 candidate window: exact (tangent cone) or thesis (eq. 5.10)")
         .OneOf({"exact", "thesis"});
+    d.Field("depth_gating", &depth_gating,
+            "leave out states whose depth calls for another pyramid level (needs the model's model_height_px)");
+    d.Field("person_height_m", &person_height_m, "depth gating: shortest and tallest person to find (metres)");
     d.Field("overlay_people", &overlay_people,
             "also write frame_<group>.jpg: the colour frame with this many best skeletons drawn; 0 = none")
         .Range(0, 100);
@@ -50,7 +55,9 @@ struct Pose3dpsOptions {
 class Pose3dpsStage : public StageWithOptions<Pose3dpsOptions> {
  public:
   const char* type() const override { return "pose3dps"; }
-  int version() const override { return 1; }
+  // 2: window-scan messages (the deformation evaluated in a rearranged form:
+  // scores differ from version 1 in the last bits).
+  int version() const override { return 2; }
   ShardScope scope() const override { return ShardScope::kPerView; }
   // The colour frames are read for overlays only (overlay_people > 0).
   std::vector<std::string> default_inputs() const override { return {"part_scoring", "depth_decode", kRawColor}; }

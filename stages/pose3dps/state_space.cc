@@ -10,10 +10,14 @@ namespace orpose {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double LowerMedian(std::vector<double>* v) {
-  const size_t m = (v->size() - 1) / 2;
-  std::nth_element(v->begin(), v->begin() + m, v->end());
-  return (*v)[m];
+// The lower median of n values (the ((n - 1) / 2)-th smallest): one of the
+// values, so selecting among floats gives the same number as among their
+// doubles, with half the memory traffic (the depth map is float).
+template <class T>
+double LowerMedian(T* v, size_t n) {
+  const size_t m = (n - 1) / 2;
+  std::nth_element(v, v + m, v + n);
+  return v[m];
 }
 
 void Backproject(const PinholeCamera& cam, StateSpace* ss, int s, double depth) {
@@ -70,26 +74,39 @@ StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int r
   if (depth.empty()) return ss;
   ORPOSE_CHECK(depth.type() == CV_32FC1);
   std::vector<double> cell_depth(ss.size(), kNaN);
-  std::vector<double> samples;
+  // Column footprints once per level; samples in a buffer sized for the
+  // largest footprint (no push_back in the pixel loop).
+  std::vector<int> fx0(cols), fx1(cols);
+  int max_w = 0, max_h = 0;
+  for (int c = 0; c < cols; ++c) {
+    Footprint(c, ss.stride_px, depth.cols, &fx0[c], &fx1[c]);
+    max_w = std::max(max_w, fx1[c] - fx0[c]);
+  }
+  for (int r = 0; r < rows; ++r) {
+    int y0, y1;
+    Footprint(r, ss.stride_px, depth.rows, &y0, &y1);
+    max_h = std::max(max_h, y1 - y0);
+  }
+  std::vector<float> pix(static_cast<size_t>(max_w) * max_h);
   for (int r = 0; r < rows; ++r) {
     int y0, y1;
     Footprint(r, ss.stride_px, depth.rows, &y0, &y1);
     for (int c = 0; c < cols; ++c) {
-      int x0, x1;
-      Footprint(c, ss.stride_px, depth.cols, &x0, &x1);
-      samples.clear();
+      const int x0 = fx0[c], x1 = fx1[c];
+      size_t n = 0;
       for (int y = y0; y < y1; ++y) {
         const float* row = depth.ptr<float>(y);
         for (int x = x0; x < x1; ++x) {
-          if (row[x] > 0 && std::isfinite(row[x])) samples.push_back(row[x]);
+          const float v = row[x];
+          pix[n] = v;
+          n += v > 0 && std::isfinite(v);  // valid: finite and > 0
         }
       }
       const double total = double(y1 - y0) * (x1 - x0);
-      if (!samples.empty() && samples.size() >= options.min_valid_fraction * total) {
-        cell_depth[r * cols + c] = LowerMedian(&samples);
-      }
+      if (n > 0 && n >= options.min_valid_fraction * total) cell_depth[r * cols + c] = LowerMedian(pix.data(), n);
     }
   }
+  std::vector<double> samples;
   // The fallback for cells without a measured depth (header comment).
   const int R = options.fill_radius_cells;
   for (int r = 0; r < rows; ++r) {
@@ -109,7 +126,7 @@ StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int r
       }
       if (samples.empty()) continue;
       ss.kind[s] = DepthKind::kFilled;
-      Backproject(cam, &ss, s, LowerMedian(&samples));
+      Backproject(cam, &ss, s, LowerMedian(samples.data(), samples.size()));
     }
   }
   return ss;

@@ -8,21 +8,78 @@
 namespace orpose {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// mu_t(p) = max_k M_k(p) + b_ij^{k,t}; B_j,t(p) += mu_t(p), with the first
+// maximising k. Loops over p innermost (contiguous, vectorisable: the K x K
+// co-occurrence max was 10 % of a psi2d level with p outermost).
+void AddChildMessage(const PartModel& part, int Kp, int L, const EdgeMessages& msg, std::vector<double>* best,
+                     std::vector<int>* best_k, double* parent_belief, int* child_mixture) {
+  const int Kc = part.num_mixtures();
+  best->resize(L);
+  best_k->resize(L);
+  double* b = best->data();
+  int* bk = best_k->data();
+  for (int t = 0; t < Kp; ++t) {
+    const double c0 = part.cooccurrence[0][t];
+    const double* m0 = msg.value.data();
+    for (int p = 0; p < L; ++p) {
+      b[p] = m0[p] + c0;
+      bk[p] = 0;
+    }
+    for (int k = 1; k < Kc; ++k) {
+      const double ck = part.cooccurrence[k][t];
+      const double* mk = msg.value.data() + static_cast<size_t>(k) * L;
+      for (int p = 0; p < L; ++p) {
+        const double v = mk[p] + ck;
+        const bool up = v > b[p];
+        b[p] = up ? v : b[p];
+        bk[p] = up ? k : bk[p];
+      }
+    }
+    double* pb = parent_belief + static_cast<size_t>(t) * L;
+    int* cm = child_mixture + static_cast<size_t>(t) * L;
+    for (int p = 0; p < L; ++p) {
+      pb[p] += b[p];  // -inf stays -inf
+      cm[p] = b[p] == -kInf ? -1 : bk[p];
+    }
+  }
+}
+
 }  // namespace
+
+void DpWorkspace::Recycle(LevelSolution&& sol) {
+  for (EdgeBacktrack& e : sol.edges) {
+    if (e.child_state.capacity()) spare.push_back(std::move(e.child_state));
+    if (e.child_mixture.capacity()) spare.push_back(std::move(e.child_mixture));
+  }
+  sol.edges.clear();
+}
+
+std::vector<int> DpWorkspace::TakeInts() {
+  if (spare.empty()) return {};
+  std::vector<int> v = std::move(spare.back());
+  spare.pop_back();
+  return v;
+}
 
 LevelSolution SolveTree(const Pose3dpsModel& model, const LevelProblem& pb, const DpOptions& options) {
   const int P = model.num_parts(), L = pb.rows * pb.cols;
   const bool is3d = IsPsi3D(model.pairwise);
+  const bool window = is3d && options.method == Message3DMethod::kWindowScan;
   ORPOSE_CHECK(static_cast<int>(pb.unary.size()) == P);
   if (is3d) {
     ORPOSE_CHECK(pb.states && pb.states->size() == L);
-    ORPOSE_CHECK(options.method == Message3DMethod::kBruteForce || pb.map);
+    ORPOSE_CHECK(options.method != Message3DMethod::kNeighbourhoodMap || pb.map);
+    ORPOSE_CHECK(!window || pb.camera);
   }
-  std::vector<std::vector<double>> belief(P);
+  DpWorkspace local;
+  DpWorkspace& ws = options.workspace ? *options.workspace : local;
+  std::vector<std::vector<double>>& belief = ws.belief;
+  belief.resize(P);
   for (int i = 0; i < P; ++i) {
     const int K = model.parts[i].num_mixtures();
     ORPOSE_CHECK(static_cast<int>(pb.unary[i].size()) == K * L);
-    belief[i] = pb.unary[i];
+    belief[i].assign(pb.unary[i].begin(), pb.unary[i].end());
     if (!is3d) continue;
     for (int s = 0; s < L; ++s) {  // no depth: not a 3D state (state_space.h)
       if (pb.states->valid(s)) continue;
@@ -33,36 +90,40 @@ LevelSolution SolveTree(const Pose3dpsModel& model, const LevelProblem& pb, cons
   sol.rows = pb.rows;
   sol.cols = pb.cols;
   sol.edges.resize(P);
-  EdgeMessages msg;
+  EdgeMessages& msg = ws.msg;
+  std::vector<uint8_t>& alive = ws.alive;
+  if (window) ws.level.Reset(*pb.states, *pb.camera, pb.window, model.max_dist_3d_m);
   for (int i : model.PostOrder()) {
     const PartModel& part = model.parts[i];
     if (part.parent < 0) continue;
+    const int Kp = model.parts[part.parent].num_mixtures();
+    std::vector<double>& parent_belief = belief[part.parent];
+    msg.arg = ws.TakeInts();  // moved into the solution below
     if (!is3d) {
-      MessageGdt(model, i, pb.rows, pb.cols, belief[i], &msg);
+      MessageGdt(model, i, pb.rows, pb.cols, belief[i], &msg, &ws.gdt);
+    } else if (window) {
+      // A parent state whose belief is already -inf for every mixture stays
+      // so whatever this message is: skip it (window_messages.h, 4).
+      alive.assign(L, 0);
+      for (int t = 0; t < Kp; ++t) {
+        const double* b = parent_belief.data() + static_cast<size_t>(t) * L;
+        for (int p = 0; p < L; ++p) alive[p] |= b[p] > -kInf;
+      }
+      WindowScanOptions wo;
+      wo.prune = options.prune;
+      MessageWindow3D(model, i, ws.level, belief[i].data(), alive.data(), wo, options.threads, &msg, options.stats,
+                      &ws.window);
     } else if (options.method == Message3DMethod::kNeighbourhoodMap) {
       MessageNeighbourhood(model, i, *pb.states, *pb.map, belief[i], options.threads, &msg);
     } else {
       MessageBrute3D(model, i, *pb.states, belief[i], options.threads, &msg);
     }
-    const int Kc = part.num_mixtures(), Kp = model.parts[part.parent].num_mixtures();
     EdgeBacktrack& eb = sol.edges[i];
     eb.child_state = std::move(msg.arg);
-    eb.child_mixture.assign(static_cast<size_t>(Kp) * L, -1);
-    std::vector<double>& parent_belief = belief[part.parent];
-    for (int t = 0; t < Kp; ++t) {
-      for (int p = 0; p < L; ++p) {
-        double best = -kInf;
-        int best_k = -1;
-        for (int k = 0; k < Kc; ++k) {
-          const double v = msg.value[static_cast<size_t>(k) * L + p] + part.cooccurrence[k][t];
-          if (v > best) best = v, best_k = k;
-        }
-        parent_belief[static_cast<size_t>(t) * L + p] += best;  // -inf stays -inf
-        eb.child_mixture[static_cast<size_t>(t) * L + p] = best_k;
-      }
-    }
-    belief[i].clear();
-    belief[i].shrink_to_fit();
+    eb.child_mixture = ws.TakeInts();
+    eb.child_mixture.resize(static_cast<size_t>(Kp) * L);
+    AddChildMessage(part, Kp, L, msg, &ws.best, &ws.best_k, parent_belief.data(), eb.child_mixture.data());
+    belief[i].clear();  // keeps its capacity (the workspace's)
   }
   const int r = model.root(), Kr = model.parts[r].num_mixtures();
   sol.root_score.assign(L, -kInf);
@@ -75,7 +136,6 @@ LevelSolution SolveTree(const Pose3dpsModel& model, const LevelProblem& pb, cons
   }
   return sol;
 }
-
 PartConfiguration Backtrack(const Pose3dpsModel& model, const LevelSolution& sol, int root_state) {
   const int P = model.num_parts(), L = sol.rows * sol.cols, r = model.root();
   PartConfiguration c;
@@ -119,7 +179,7 @@ double ScoreConfiguration(const Pose3dpsModel& model, const LevelProblem& pb, co
       d.dx = ss.x[si] - ss.x[sj];
       d.dy = ss.y[si] - ss.y[sj];
       d.dz = ss.z[si] - ss.z[sj];
-      if (!(std::sqrt(d.dx * d.dx + d.dy * d.dy + d.dz * d.dz) < model.max_dist_3d_m)) return -kInf;
+      if (!(std::sqrt(d.dx * d.dx + d.dy * d.dy + d.dz * d.dz) < model.EdgeMaxLength(i))) return -kInf;
     }
     const MixtureModel& m = part.mixtures[ki];
     s += DeformationScore(model.pairwise, m.deformation.data(), d, m.mean) + part.cooccurrence[ki][kj];

@@ -141,6 +141,25 @@ Pose3dpsModel MakeModelShape(const std::vector<PositiveExample>& positives, cons
   for (int d = 0; d < layout.size(); ++d) v[d] = std::min(0.0, layout.upper_bound()[d]);
   layout.ToModel(v, &m);
   UpdateMeans(positives, mixtures, &m);
+  // The templates match a person model_height_px tall (training_data.h):
+  // what depth gating needs (stages/pose3dps/infer_frame.h).
+  m.model_height_px = shape.model_height_px;
+  // Per-edge longest part (Alg. 5.1's maxDist3D per edge): the 99th
+  // percentile of the positives' 3D lengths, +25 % and 5 cm for people
+  // larger than the training set's, capped at maxDist3D.
+  for (size_t j = 0; j < parents.size() && IsPsi3D(m.pairwise); ++j) {
+    const int q = parents[j];
+    if (q < 0) continue;
+    std::vector<double> lengths;
+    for (const PositiveExample& p : positives) {
+      if (!std::isfinite(p.z[j]) || !std::isfinite(p.z[q])) continue;
+      lengths.push_back(std::hypot(p.x[j] - p.x[q], p.y[j] - p.y[q], p.z[j] - p.z[q]));
+    }
+    if (lengths.size() < 20) continue;  // too few to say: maxDist3D
+    std::sort(lengths.begin(), lengths.end());
+    const double p99 = lengths[std::min(lengths.size() - 1, lengths.size() * 99 / 100)];
+    m.parts[j].max_length_m = std::min(shape.max_dist_3d_m, 1.25 * p99 + 0.05);
+  }
   return m;
 }
 

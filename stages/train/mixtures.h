@@ -28,7 +28,8 @@ Status ClusterMixtures(const std::vector<PositiveExample>& positives, const std:
 
 // The model shape (templates zero, deformation at FMP's initial
 // [0, -0.01, 0, -0.01]-like values: quadratic entries -0.01 in SVM units)
-// with means from the labels.
+// with means from the labels, model_height_px, and per-edge longest parts
+// from the positives' 3D lengths.
 Pose3dpsModel MakeModelShape(const std::vector<PositiveExample>& positives, const MixtureAssignment& mixtures,
                              const std::vector<int>& parents, const ModelShapeOptions& shape,
                              const std::vector<std::string>& descriptors, int feature_dims, int cell_size);

@@ -2,7 +2,10 @@
 // the neighbourhood map (Alg. 5.1) against all pairs; and the tree DP's best
 // score and argmax for every root state against exhaustive enumeration of
 // every configuration (eq. 5.2 evaluated directly), for psi2d and each of
-// psi3d_1..4 (eq. 5.4-5.7), on small random models and state spaces.
+// psi3d_1..4 (eq. 5.4-5.7), on small random models and state spaces, with
+// every message method (the stored map, all pairs, the window scan with and
+// without pruning), with the model's single maxDist3D and with per-edge max
+// lengths (PartModel::max_length_m).
 #include <cmath>
 #include <limits>
 #include <random>
@@ -133,13 +136,25 @@ void Enumerate(const Pose3dpsModel& model, const LevelProblem& pb, std::vector<d
   }
 }
 
-void CheckAgainstEnumeration(PairwiseType type, int parts, int mixtures, int rows, int cols, uint32_t seed) {
+// Per-edge lengths: each edge gets a random max length in [0.25, 0.9] m
+// (about half of the pairs within 0.9 m are then beyond their edge's length).
+void SetEdgeLengths(Pose3dpsModel* model, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> len(0.25, 0.9);
+  for (PartModel& p : model->parts) {
+    if (p.parent >= 0) p.max_length_m = len(rng);
+  }
+}
+
+void CheckAgainstEnumeration(PairwiseType type, int parts, int mixtures, int rows, int cols, uint32_t seed,
+                             bool edge_lengths = false) {
   SyntheticModelSpec spec;
   spec.parts = parts;
   spec.mixtures = mixtures;
   spec.pairwise = type;
   spec.seed = seed;
-  const Pose3dpsModel model = MakeSyntheticModel(spec);
+  Pose3dpsModel model = MakeSyntheticModel(spec);
+  if (edge_lengths && IsPsi3D(type)) SetEdgeLengths(&model, seed + 300);
   ASSERT_TRUE(model.Validate().ok()) << model.Validate().message();
   LevelProblem pb;
   pb.rows = rows;
@@ -152,19 +167,25 @@ void CheckAgainstEnumeration(PairwiseType type, int parts, int mixtures, int row
   const NeighbourhoodMap map = BuildNeighbourhoodMap(ss, cam, model.max_dist_3d_m);
   pb.states = &ss;
   pb.map = &map;
+  pb.camera = &cam;
   std::vector<double> best;
   std::vector<PartConfiguration> argbest;
   Enumerate(model, pb, &best, &argbest);
-  for (Message3DMethod method : {Message3DMethod::kNeighbourhoodMap, Message3DMethod::kBruteForce}) {
-    if (!IsPsi3D(type) && method == Message3DMethod::kBruteForce) continue;
+  const char* names[] = {"map", "brute", "window", "window, unpruned"};
+  for (int m = 0; m < 4; ++m) {
+    const Message3DMethod method = m == 0 ? Message3DMethod::kNeighbourhoodMap
+                                   : m == 1 ? Message3DMethod::kBruteForce
+                                            : Message3DMethod::kWindowScan;
+    if (!IsPsi3D(type) && m > 0) continue;
     DpOptions opt;
     opt.method = method;
+    opt.prune = m != 3;
     opt.threads = 1 + seed % 3;
     const LevelSolution sol = SolveTree(model, pb, opt);
     int allowed = 0;
     for (int s = 0; s < rows * cols; ++s) {
       const std::string at = std::string(PairwiseTypeName(type)) + " seed " + std::to_string(seed) + " root " +
-                             std::to_string(s) + (method == Message3DMethod::kBruteForce ? " (brute)" : "");
+                             std::to_string(s) + " (" + names[m] + ")";
       if (best[s] == -kInf) {
         ASSERT_EQ(sol.root_score[s], -kInf) << at;
         continue;
@@ -195,6 +216,13 @@ TEST_P(Pose3dpsDpExactness, ThreeMixturesEqualsEnumeration) {
   CheckAgainstEnumeration(GetParam(), 3, 3, 3, 4, 21);
 }
 
+TEST_P(Pose3dpsDpExactness, PerEdgeMaxLengthsEqualEnumeration) {
+  // Pairs beyond an edge's own length are not allowed (ScoreConfiguration:
+  // -inf), whatever maxDist3D allows.
+  for (uint32_t seed = 31; seed <= 34; ++seed) CheckAgainstEnumeration(GetParam(), 3, 2, 4, 5, seed, true);
+  for (uint32_t seed = 41; seed <= 42; ++seed) CheckAgainstEnumeration(GetParam(), 4, 2, 3, 4, seed, true);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllTypes, Pose3dpsDpExactness,
                          testing::Values(PairwiseType::kPsi2D, PairwiseType::kPsi3D1, PairwiseType::kPsi3D2,
                                          PairwiseType::kPsi3D3, PairwiseType::kPsi3D4),
@@ -218,12 +246,16 @@ TEST(Pose3dpsDp, ThreadCountDoesNotChangeResults) {
   pb.unary = MakeRandomUnary(model, 30, 40, 5);
   pb.states = &ss;
   pb.map = &map;
-  DpOptions one, four;
-  four.threads = 4;
-  const LevelSolution a = SolveTree(model, pb, one), b = SolveTree(model, pb, four);
-  EXPECT_EQ(a.root_score, b.root_score);
-  EXPECT_EQ(a.root_mixture, b.root_mixture);
-  for (int i = 0; i < model.num_parts(); ++i) EXPECT_EQ(a.edges[i].child_state, b.edges[i].child_state);
+  pb.camera = &cam;
+  for (Message3DMethod method : {Message3DMethod::kNeighbourhoodMap, Message3DMethod::kWindowScan}) {
+    DpOptions one, four;
+    one.method = four.method = method;
+    four.threads = 4;
+    const LevelSolution a = SolveTree(model, pb, one), b = SolveTree(model, pb, four);
+    EXPECT_EQ(a.root_score, b.root_score);
+    EXPECT_EQ(a.root_mixture, b.root_mixture);
+    for (int i = 0; i < model.num_parts(); ++i) EXPECT_EQ(a.edges[i].child_state, b.edges[i].child_state);
+  }
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The 3DPS model file: round trip, hash stability, and refusals that name
 // the file and the field (model_io.h).
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -67,7 +69,12 @@ void ExpectRefused(const std::function<void(json&)>& edit, const std::string& wa
 }
 
 TEST(Pose3dpsModelIo, RefusesBadFilesNamingTheField) {
-  ExpectRefused([](json& j) { j["version"] = 2; }, "version: this build reads version 1");
+  ExpectRefused([](json& j) { j["version"] = 3; }, "version: this build reads versions 1 to 2, the file is version 3");
+  ExpectRefused([](json& j) { j["version"] = 0; }, "version: this build reads versions 1 to 2");
+  // Version-2 keys in a version-1 file.
+  ExpectRefused([](json& j) { j["parts"][2]["max_length_m"] = 0.4; },
+                "parts[2].max_length_m: needs format version 2, the file is version 1");
+  ExpectRefused([](json& j) { j["model_height_px"] = 200; }, "model_height_px: needs format version 2");
   ExpectRefused([](json& j) { j["format"] = "other"; }, "format: expected 'orpose.pose3dps_model'");
   ExpectRefused([](json& j) { j["pairwise"] = "psi3d_9"; }, "pairwise: 'psi3d_9'");
   ExpectRefused([](json& j) { j["colour"] = 1; }, "colour: unknown key");
@@ -87,6 +94,71 @@ TEST(Pose3dpsModelIo, RefusesBadFilesNamingTheField) {
       },
       "do not form one tree");
   ExpectRefused([](json& j) { j["parts"][2]["mixtures"][0]["bias"] = "high"; }, "parts[2].mixtures[0].bias: must be a number");
+}
+
+TEST(Pose3dpsModelIo, VersionOneModelsAreWrittenAsBefore) {
+  // A model without the version-2 fields is written as version 1 with no
+  // new key: the same file and hash as before version 2 existed.
+  const Pose3dpsModel m = Small();
+  const json j = json::parse(ModelToJsonText(m));
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_FALSE(j.contains("model_height_px"));
+  for (const json& p : j["parts"]) EXPECT_FALSE(p.contains("max_length_m"));
+}
+
+TEST(Pose3dpsModelIo, EdgeLengthsAndModelHeightRoundTripAsVersionTwo) {
+  const std::string dir = testing_stages::FreshDir("pose3dps_model_io_v2");
+  Pose3dpsModel m = Small();
+  m.parts[1].max_length_m = 0.35;
+  m.parts[6].max_length_m = 0.9;  // = max_dist_3d_m: allowed
+  m.model_height_px = 200;
+  ASSERT_TRUE(m.Validate().ok()) << m.Validate().message();
+  EXPECT_DOUBLE_EQ(m.EdgeMaxLength(1), 0.35);
+  EXPECT_DOUBLE_EQ(m.EdgeMaxLength(2), m.max_dist_3d_m);  // 0: the model's
+  ASSERT_TRUE(WriteModelJson(dir + "/m.json", m).ok());
+  const json j = json::parse(ModelToJsonText(m));
+  EXPECT_EQ(j["version"], 2);
+  EXPECT_EQ(j["parts"][1]["max_length_m"], 0.35);
+  EXPECT_FALSE(j["parts"][2].contains("max_length_m"));
+  Pose3dpsModel back;
+  Status st = ReadModelJson(dir + "/m.json", &back);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(back.parts[1].max_length_m, 0.35);
+  EXPECT_EQ(back.parts[2].max_length_m, 0);
+  EXPECT_EQ(back.model_height_px, 200);
+  EXPECT_EQ(ModelHash(back), ModelHash(m));
+  EXPECT_NE(ModelHash(back), ModelHash(Small()));
+  // A version-1 file read by this build: the fields keep their defaults.
+  Pose3dpsModel v1;
+  ASSERT_TRUE(ParseModelJson(ModelToJsonText(Small()), "v1.json", &v1).ok());
+  EXPECT_EQ(v1.model_height_px, 0);
+  for (const PartModel& p : v1.parts) EXPECT_EQ(p.max_length_m, 0);
+}
+
+TEST(Pose3dpsModelIo, ValidateRefusesBadEdgeLengthsAndHeights) {
+  auto refused = [](const std::function<void(Pose3dpsModel&)>& edit, const std::string& want,
+                    PairwiseType t = PairwiseType::kPsi3D4) {
+    Pose3dpsModel m = Small(t);
+    edit(m);
+    const Status st = m.Validate();
+    ASSERT_FALSE(st.ok()) << want;
+    EXPECT_NE(st.message().find(want), std::string::npos) << st.message();
+  };
+  refused([](Pose3dpsModel& m) { m.parts[2].max_length_m = 1.2; }, "parts[2].max_length_m: must be in (0, max_dist_3d_m = 0.9]");
+  refused([](Pose3dpsModel& m) { m.parts[2].max_length_m = -0.1; }, "parts[2].max_length_m: must be in");
+  refused([](Pose3dpsModel& m) { m.parts[2].max_length_m = std::nan(""); }, "parts[2].max_length_m: must be in");
+  refused([](Pose3dpsModel& m) { m.parts[0].max_length_m = 0.3; }, "parts[0].max_length_m: the root part has no edge");
+  refused([](Pose3dpsModel& m) { m.parts[3].max_length_m = 0.3; }, "parts[3].max_length_m: psi2d has no 3D part length",
+          PairwiseType::kPsi2D);
+  refused([](Pose3dpsModel& m) { m.model_height_px = -1; }, "model_height_px: must be a non-negative number");
+  // Refused when read, naming the file and the field.
+  json j = json::parse(ModelToJsonText(Small()));
+  j["version"] = 2;
+  j["parts"][4]["max_length_m"] = 2.0;
+  Pose3dpsModel m;
+  const Status st = ParseModelJson(j.dump(), "long.json", &m);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("model 'long.json': parts[4].max_length_m"), std::string::npos) << st.message();
 }
 
 TEST(Pose3dpsModelIo, Psi2dNeedsConcaveDeformation) {

@@ -66,6 +66,7 @@ TEST(TrainVectors, ModelScoreOfEveryCandidateEqualsWeightsDotFeatures) {
     MiningOptions mo;
     mo.infer.detection.threshold = -1e9;
     mo.infer.detection.max_candidates = 50;
+    mo.infer.detection.nms_overlap = 1.0;  // no suppression: many configurations
     mo.keep = 50;
     std::vector<MinedNegative> found;
     ASSERT_TRUE(MineFrame(model, layout, frame, fo, 1, mo, &found).ok());
