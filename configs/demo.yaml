@@ -1,5 +1,6 @@
 # The demo pipeline: the real Kinect frame of datasets/pcl_people through the
-# stages that exist so far (depth decode, features). Run from anywhere:
+# per-view chain (depth decode, features, part scoring, 3DPS) with the default
+# model (models/README.md: trained on the synthetic sv-ct preset). Run from anywhere:
 #   orpose run configs/demo.yaml
 #   orpose status configs/demo.yaml
 # Relative paths below are relative to this file (pipeline/pipeline_config.h).
@@ -45,3 +46,20 @@ stages:
   # default set (stages/features/features_stage.h lists every option).
   features:
     descriptors: [ihog, hdd]
+    # Pyramid levels per octave: the default model was trained at 5 (FMP
+    # trains at 5 and tests at 10; 10 doubles the 3DPS time).
+    levels_per_octave: 5
+  # Stage 3: the model's part templates over every level -> score maps
+  # (stages/pose3dps/score_maps.h).
+  part_scoring:
+    model: ../models/sv-ct-ihog-hdd-psi3d4.json
+  # Stage 4: 3D pictorial structures (§5.2.4-5.2.5): exact tree DP with the
+  # model's psi3D^4 pairwise term, Alg. 5.1's neighbourhood map, FMP NMS;
+  # skeleton candidates as JSON and, with overlay_people, a JPEG with the
+  # best skeletons drawn on the colour frame.
+  pose3dps:
+    model: ../models/sv-ct-ihog-hdd-psi3d4.json
+    # Root-score threshold: the SVM puts people above +1 and background
+    # below -1 (stages/train/dual_qp.h).
+    threshold: 0
+    overlay_people: 5

@@ -6,10 +6,22 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
 namespace orpose {
+
+namespace {
+// `value` against the directory of `file`; a value from no file ("<--set>",
+// "<string>") against the working directory.
+std::string ResolvePathAgainst(const std::string& file, const std::string& value) {
+  namespace fs = std::filesystem;
+  if (value.empty() || fs::path(value).is_absolute()) return value;
+  if (file.empty() || file[0] == '<') return fs::absolute(value).lexically_normal().string();
+  return (fs::absolute(file).parent_path() / value).lexically_normal().string();
+}
+}  // namespace
 namespace {
 
 std::string Join(const std::string& path, const std::string& name) {
@@ -147,6 +159,7 @@ void ReadField(FieldSpec& f, const ConfigNode& n, const std::string& key_path, s
       if (f.type == FieldType::kInt) *static_cast<int*>(f.ptr) = static_cast<int>(i);
       if (f.type == FieldType::kInt64) *static_cast<int64_t*>(f.ptr) = i;
       if (f.type == FieldType::kDouble) *static_cast<double*>(f.ptr) = d;
+      if (f.type == FieldType::kString && f.is_path) s = ResolvePathAgainst(n.location().file, s);
       if (f.type == FieldType::kString) *static_cast<std::string*>(f.ptr) = s;
     }
   }

@@ -46,6 +46,7 @@ struct FieldSpec {
   void* ptr = nullptr;
   std::string doc;
   bool in_key = true;
+  bool is_path = false;                      // kString: a file path, resolved against the file that set it
   bool has_min = false, has_max = false;
   double min = 0, max = 0;
   std::vector<std::string> one_of;           // allowed strings (kString, kStringList)
@@ -63,6 +64,10 @@ class FieldDecl {
   FieldDecl& OneOf(std::vector<std::string> values) { spec_->one_of = std::move(values); return *this; }
   // The field cannot change results (threads, logging, paths): left out of cache keys.
   FieldDecl& NotInKey() { spec_->in_key = false; return *this; }
+  // A file path: a relative value is resolved against the directory of the
+  // config file that set it (a --set value: the working directory), as the
+  // pipeline's workspace and recording are.
+  FieldDecl& Path() { spec_->is_path = true; return *this; }
 
  private:
   FieldSpec* spec_;

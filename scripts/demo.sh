@@ -10,3 +10,6 @@ build/orpose status configs/demo.yaml --shards
 echo
 echo "outputs (EXR, inspect with: oiiotool --info -v FILE):"
 find workspace/cache -name '*.exr' | sort | head -20
+echo
+echo "skeleton candidates (JSON) and overlays (JPEG):"
+find workspace/cache/pose3dps -name 'frame_*.json' -o -name 'frame_*.jpg' | sort | head -10

@@ -35,7 +35,8 @@ struct PartScoringOptions {
   std::string compression = "zip";   // EXR compression (lossless)
 
   void Describe(OptionsDescriber& d) {
-    d.Field("model", &model, "3DPS model file (JSON, stages/pose3dps/model_io.h)");
+    // The file's content is in the cache key (KeyFiles), its path is not.
+    d.Field("model", &model, "3DPS model file (JSON, stages/pose3dps/model_io.h)").Path().NotInKey();
     d.Field("compression", &compression, "EXR compression (lossless)").OneOf({"zip", "piz", "none"});
   }
   bool Check(std::string* why) const;

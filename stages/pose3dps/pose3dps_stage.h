@@ -31,7 +31,8 @@ struct Pose3dpsOptions {
   std::vector<double> person_height_m = {1.4, 2.0};  // depth gating: person heights to find
 
   void Describe(OptionsDescriber& d) {
-    d.Field("model", &model, "3DPS model file (JSON, stages/pose3dps/model_io.h)");
+    // The file's content is in the cache key (KeyFiles), its path is not.
+    d.Field("model", &model, "3DPS model file (JSON, stages/pose3dps/model_io.h)").Path().NotInKey();
     d.Field("threshold", &threshold, "root-score threshold for a skeleton candidate");
     d.Field("max_candidates", &max_candidates, "candidates kept before NMS (FMP: 1000)").Min(1);
     d.Field("nms_overlap", &nms_overlap, "NMS: intersection / kept box area above which a candidate is dropped")
