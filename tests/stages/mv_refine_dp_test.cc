@@ -286,7 +286,9 @@ TEST(MvRefineDp, GradientsMatchCentralDifferences) {
         EXPECT_LT((gc - NumericGradient([&](const Eigen::Vector3d& x) { return energy.Pairwise(j, x, truth[q], 0.005); }, P)).norm(), 1e-6);
         EXPECT_LT((gp - NumericGradient([&](const Eigen::Vector3d& x) { return energy.Pairwise(j, P, x, 0.005); }, truth[q])).norm(), 1e-6);
       }
-      if (lambda_conf > 0 || lambda_depth > 0) EXPECT_GE(informative, 15) << lambda_conf << " " << lambda_depth;
+      if (lambda_conf > 0 || lambda_depth > 0) {
+        EXPECT_GE(informative, 15) << lambda_conf << " " << lambda_depth;
+      }
     }
   }
 }
