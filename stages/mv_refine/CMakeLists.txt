@@ -4,7 +4,7 @@
 # refinement, the Ceres polish, the stage class, a benchmark.
 find_package(Ceres REQUIRED)
 orpose_library(orpose_stage_mv_refine
-  SOURCES platt.cc part_lengths.cc confidence.cc energy.cc tree_dp.cc refine.cc polish.cc mv_refine_stage.cc
+  SOURCES format_json.cc platt.cc part_lengths.cc confidence.cc energy.cc tree_dp.cc refine.cc polish.cc mv_refine_stage.cc
   DEPS orpose_pipeline orpose_stage_fusion orpose_stage_pose3dps Ceres::ceres)
 
 # The rendered scene of the tests and the benchmark (generator + synthetic score maps).

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "stages/mv_refine/format_json.h"
 
 namespace orpose::mvrefine {
 using nlohmann::json;
@@ -39,18 +40,8 @@ Status MeanPartLengths(const std::vector<fusion::Joints3>& poses, PartLengths* o
 }
 
 Status ReadPartLengthsFile(const std::string& path, PartLengths* out) {
-  std::string text;
-  ORPOSE_RETURN_IF_ERROR(ReadFileToString(path, &text));
   json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    return Status::Error("'" + path + "': invalid JSON: " + e.what());
-  }
-  if (!j.is_object() || j.value("format", "") != "orpose.part_lengths") {
-    return Status::Error("'" + path + "': field 'format': expected \"orpose.part_lengths\"");
-  }
-  if (!j.contains("version") || j["version"] != 1) return Status::Error("'" + path + "': field 'version': this build reads 1");
+  ORPOSE_RETURN_IF_ERROR(ReadFormatJson(path, "orpose.part_lengths", 1, &j));
   if (!j.contains("lengths_m") || !j["lengths_m"].is_object()) {
     return Status::Error("'" + path + "': field 'lengths_m': expected an object joint -> metres");
   }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "stages/mv_refine/format_json.h"
 
 namespace orpose::mvrefine {
 namespace {
@@ -105,18 +106,8 @@ Status FitPlatt(const std::vector<double>& f, const std::vector<int>& labels, co
 }
 
 Status ReadPlattFile(const std::string& path, PlattCalibration* out) {
-  std::string text;
-  ORPOSE_RETURN_IF_ERROR(ReadFileToString(path, &text));
   json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    return Status::Error("'" + path + "': invalid JSON: " + e.what());
-  }
-  if (!j.is_object() || j.value("format", "") != "orpose.platt") {
-    return Status::Error("'" + path + "': field 'format': expected \"orpose.platt\"");
-  }
-  if (!j.contains("version") || j["version"] != 1) return Status::Error("'" + path + "': field 'version': this build reads 1");
+  ORPOSE_RETURN_IF_ERROR(ReadFormatJson(path, "orpose.platt", 1, &j));
   PlattCalibration c;
   ORPOSE_RETURN_IF_ERROR(ParamsFrom(j, path, "(top level)", &c.global));
   if (j.contains("joints")) {
