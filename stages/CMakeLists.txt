@@ -10,8 +10,8 @@ orpose_library(orpose_stages
   SOURCES register_stages.cc
   DEPS orpose_pipeline orpose_stage_depth_decode orpose_stage_features orpose_stage_eval
        orpose_stage_part_scoring orpose_stage_pose3dps)
-# Not registered until its input exists (3DPS part candidates of a sequence
-# for the temporal MRF); its tests link it directly.
+# The temporal MRF of ch. 4 (stage `temporal`) and `orpose experiment temporal`;
+# stages/temporal/CMakeLists.txt links both into orpose_stages.
 add_subdirectory(temporal)
 # `orpose sweep`: cross-validation sweeps from YAML (stages/sweep/).
 add_subdirectory(sweep)

@@ -8,6 +8,8 @@
 #include "stages/sweep/sweep_command.h"
 #include "stages/part_scoring/part_scoring_stage.h"
 #include "stages/pose3dps/pose3dps_stage.h"
+#include "stages/temporal/experiment_command.h"
+#include "stages/temporal/temporal_stage.h"
 #include "stages/train/train_command.h"
 
 namespace orpose {
@@ -25,12 +27,16 @@ void RegisterStages(StageRegistry* registry) {
       "multi-view fusion: merge cross-view skeletons with head and neck within T_s, shoulder L/R association, side votes (§6.2.4.1)");
   registry->Register<MvRefineStage>(
       "multi-view RGB-D energy refinement: Φconf + Φdepth + part lengths, coarse-to-fine labels, exact tree DP (§6.2.4.2)");
+  registry->Register<TemporalStage>(
+      "temporal tracking over the whole sequence: blobs, root trajectories, greedy part init, MRF of eq. 4.1 "
+      "(kinematic + temporal terms), coarse-to-fine TRW-S (§4.2)");
 }
 
 void AddStageCommands(CommandTable* table) {
   eval::AddEvalCommands(table);
   train::AddTrainCommands(table);
   sweep::AddSweepCommands(table);
+  temporal::AddExperimentCommands(table);
 }
 
 }  // namespace orpose

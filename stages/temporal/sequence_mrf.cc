@@ -30,7 +30,7 @@ std::vector<double> DataTerm(const Eigen::Vector3d& position, const Displacement
     const Eigen::Vector3d at = position + labels.d[i];
     double c = std::numeric_limits<double>::infinity();
     for (const Blob& b : blobs) c = std::min(c, (at - b.centroid).norm() * (params.gamma - b.confidence));
-    phi[i] = RobustError(c, params.alpha);
+    phi[i] = params.robust_error ? RobustError(c, params.alpha) : c;
   }
   return phi;
 }
@@ -65,7 +65,7 @@ MrfProblem BuildSequenceMrf(const SequenceMrfInput& in, const TemporalEnergyPara
   ORPOSE_CHECK(labels && labels->size() > 0);
   const auto zero = std::make_shared<const DisplacementLabels>(DisplacementLabels::Zero());
   const int np = in.num_parts, nf = in.num_frames;
-  auto fixed = [&](int f) { return in.fix_first_last && (f == 0 || f == nf - 1); };
+  auto fixed = [&](int f) { return in.fix_first_last && (f == 0 || (in.fix_last && f == nf - 1)); };
   auto set_of = [&](int f) { return fixed(f) ? zero : labels; };
   MrfProblem mrf;
   for (int f = 0; f < nf; ++f) {

@@ -29,6 +29,7 @@ struct TemporalEnergyParams {
   double beta = 5.0;      // data cost of a part without detection, eq. 4.2
   double alpha = 0.1;     // scale of the robust error M, eq. 4.3 (metres)
   double gamma = 1.01;    // confidence offset of C, eq. 4.4 (> 1)
+  bool robust_error = true;  // φ = M(C) (eq. 4.2-4.3); false: φ = C, Fig. 4.6 "without ROEF"
 
   void Describe(OptionsDescriber& d) {
     d.Field("lambda_k", &lambda_k, "kinematic weight lambda^k, eq. 4.1 (thesis: 3)").Min(0);
@@ -36,6 +37,8 @@ struct TemporalEnergyParams {
     d.Field("beta", &beta, "data cost of an undetected part, eq. 4.2 (thesis: 5)").Min(0);
     d.Field("alpha", &alpha, "robust error scale in metres, eq. 4.3 (thesis: 0.1)").Min(0);
     d.Field("gamma", &gamma, "blob confidence offset, eq. 4.4, must exceed 1 (thesis: 1.01)").Min(1);
+    d.Field("robust_error", &robust_error,
+            "data term M(C) with the robust error of eq. 4.3; false: C itself (Fig. 4.6 without ROEF)");
   }
   bool Check(std::string* why) const;
 };
@@ -53,6 +56,7 @@ struct SequenceMrfInput {
   std::vector<Eigen::Vector3d> position;   // initial positions, [frame * num_parts + part]
   std::vector<std::vector<Blob>> blobs;    // detections, [frame * num_parts + part]
   bool fix_first_last = true;              // first and last frames keep their positions (§4.2.3.4)
+  bool fix_last = true;                    // with fix_first_last: false leaves the last frame free (no given last pose)
 };
 
 // How the pairwise terms are stored (all give the same energy).
@@ -65,7 +69,7 @@ enum class PairwiseForm {
 // M(x) = x² / (x² + α²), eq. 4.3.
 double RobustError(double x, double alpha);
 
-// φ_p(d) for every label, eq. 4.2 with C of eq. 4.4.
+// φ_p(d) for every label, eq. 4.2 with C of eq. 4.4 (φ = C when !params.robust_error).
 std::vector<double> DataTerm(const Eigen::Vector3d& position, const DisplacementLabels& labels,
                              const std::vector<Blob>& blobs, const TemporalEnergyParams& params);
 
