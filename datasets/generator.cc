@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <time.h>
 #include <map>
 #include <memory>
 #include <thread>
@@ -230,8 +231,28 @@ Status PlanGroup(const SynthOptions& o, int g, const MvorSource* mvor, GroupPlan
   return Status::Ok();
 }
 
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+const char* RenderTimings::Name(int phase) {
+  static const char* const kNames[kNumPhases] = {
+      "people meshes (pose, tessellate, light)", "static layer (room + furniture)", "rasterise people",
+      "projector view (shadows)", "SimulateDepth", "SimulateColour", "ComputeViewTruth"};
+  return phase >= 0 && phase < kNumPhases ? kNames[phase] : "?";
+}
+
 void RenderFrame(const SynthOptions& o, const GroupPlan& plan, int i, FrameResult* out,
                  const RenderFrameOptions& ro) {
+  double t_lap = ro.timings ? ThreadCpuSeconds() : 0;
+  auto lap = [&](int phase) {
+    if (!ro.timings) return;
+    const double now = ThreadCpuSeconds();
+    ro.timings->seconds[phase] += now - t_lap;
+    t_lap = now;
+  };
   out->labels = plan.scene.labels;
   out->people.clear();
   out->mesh = Mesh();
@@ -258,24 +279,45 @@ void RenderFrame(const SynthOptions& o, const GroupPlan& plan, int i, FrameResul
   }
   const uint64_t seed = static_cast<uint64_t>(o.seed), g = static_cast<uint64_t>(plan.day),
                  f = static_cast<uint64_t>(plan.frames[i]);
+  const bool cached = ro.static_cache && plan.static_layers != nullptr;
+  const uint64_t fingerprint = cached ? MeshFingerprint(plan.static_mesh) : 0;
+  lap(RenderTimings::kPeopleMesh);
   out->views.resize(plan.rig.cameras.size());
   RenderBuffers proj, scratch;
   for (size_t c = 0; c < plan.rig.cameras.size(); ++c) {
     const PinholeView view = PinholeView::FromCalibration(plan.rig.cameras[c]);
     ViewFrame& vf = out->views[c];
-    vf.render.Reset(view.width, view.height, true);
-    Rasterize(plan.static_mesh, view, &vf.render);
+    // Static layer, then the people on top (same bytes either way).
+    if (cached) {
+      vf.render = *plan.static_layers->Get(plan.static_mesh, fingerprint, view, true);
+    } else {
+      vf.render.Reset(view.width, view.height, true);
+      Rasterize(plan.static_mesh, view, &vf.render);
+    }
+    lap(RenderTimings::kStaticLayer);
     Rasterize(out->mesh, view, &vf.render);
+    lap(RenderTimings::kPeopleRaster);
     if (o.sensor.projector_shadows) {
       const PinholeView pv = view.Shifted(Eigen::Vector3f(static_cast<float>(o.sensor.baseline_m), 0, 0));
-      proj.Reset(view.width, view.height, false);
-      Rasterize(plan.static_mesh, pv, &proj);
+      if (cached) {
+        proj = *plan.static_layers->Get(plan.static_mesh, fingerprint, pv, false);
+      } else {
+        proj.Reset(view.width, view.height, false);
+        Rasterize(plan.static_mesh, pv, &proj);
+      }
       Rasterize(out->mesh, pv, &proj);
     }
-    vf.depth = SimulateDepth(vf.render, proj, view, out->labels, o.sensor, SeedOf({seed, kSeedDepth, g, f, c}));
-    vf.colour = SimulateColour(vf.render, o.sensor, SeedOf({seed, kSeedColour, g, f, c}));
+    lap(RenderTimings::kProjector);
+    const uint64_t depth_seed = SeedOf({seed, kSeedDepth, g, f, c}), colour_seed = SeedOf({seed, kSeedColour, g, f, c});
+    vf.depth = ro.reference_sensor ? SimulateDepthReference(vf.render, proj, view, out->labels, o.sensor, depth_seed)
+                                   : SimulateDepth(vf.render, proj, view, out->labels, o.sensor, depth_seed);
+    lap(RenderTimings::kDepth);
+    vf.colour = SimulateColour(vf.render, o.sensor, colour_seed);
+    lap(RenderTimings::kColour);
     vf.truth = ComputeViewTruth(out->mesh, out->labels, out->people, view, vf.render, o.min_visible_pixels, &scratch,
                                 ro.full_image_truth);
+    lap(RenderTimings::kTruth);
+    if (ro.timings) ++ro.timings->view_frames;
   }
 }
 

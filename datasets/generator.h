@@ -44,6 +44,9 @@ struct GroupPlan {
   std::vector<uint8_t> negative;  // planned as a frame with nobody in the room
   std::vector<std::vector<PlacedPerson>> fixed_people;  // layout mvor: the real poses per frame
   std::string start_time;
+  // static_mesh rendered per camera pose (renderer.h), filled on first use
+  // and shared by copies of the plan and by the generator's workers.
+  std::shared_ptr<StaticLayerCache> static_layers = std::make_shared<StaticLayerCache>();
 };
 
 // The MVOR poses, when the config uses them (loaded once, shared by groups).
@@ -75,12 +78,34 @@ struct FrameResult {
   std::vector<ViewFrame> views;
 };
 
+// CPU time of the calling thread, seconds (clock_gettime(CLOCK_THREAD_CPUTIME_ID)):
+// unlike wall time, not inflated by other processes on a shared machine.
+double ThreadCpuSeconds();
+
+// CPU time (ThreadCpuSeconds) per phase of RenderFrame, summed over calls
+// (the benchmark's profile).
+struct RenderTimings {
+  enum Phase { kPeopleMesh, kStaticLayer, kPeopleRaster, kProjector, kDepth, kColour, kTruth, kNumPhases };
+  static const char* Name(int phase);
+  double seconds[kNumPhases] = {};
+  int view_frames = 0;
+};
+
 // Switches that never change the output (benchmarks and tests use them).
 struct RenderFrameOptions {
   bool full_image_truth = false;  // reference path of ComputeViewTruth (whole-image solo renders)
+  // false: draw the static mesh into every view-frame (and projector view)
+  // instead of copying GroupPlan::static_layers.
+  bool static_cache = true;
+  // true: the reference depth model (SimulateDepthReference).
+  bool reference_sensor = false;
+  RenderTimings* timings = nullptr;  // when set, RenderFrame adds its phases' CPU time
 };
 
-// Renders frame i of the plan in every view.
+// Renders frame i of the plan in every view: each view (and its projector
+// view) starts from a copy of plan.static_layers' render of the room for that
+// camera pose and draws the frame's people on top; then the sensor model and
+// the ground truth. Thread-safe for one plan and several FrameResults.
 void RenderFrame(const SynthOptions& o, const GroupPlan& plan, int i, FrameResult* out,
                  const RenderFrameOptions& ro = {});
 

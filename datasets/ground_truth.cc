@@ -33,7 +33,7 @@ bool PersonScreenRect(const Mesh& mesh, int tri_first, int tri_last, const Pinho
   float xmin = std::numeric_limits<float>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
   for (int t = tri_first; t < tri_last; ++t) {
     for (int k = 0; k < 3; ++k) {
-      // The same arithmetic as Rasterize's projection (renderer.cc RasterTriangle).
+      // The same arithmetic as Rasterize's projection (renderer.cc Project).
       const Eigen::Vector3f p = view.R * mesh.position[mesh.triangles[t][k]] + view.t;
       if (!(p.z() >= kRasterNear)) return false;  // near-plane clipping can move vertices: no tight rect
       const float iz = 1.0f / p.z();

@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace orpose::synth {
 namespace {
@@ -207,23 +212,48 @@ struct ClipVertex {
   V3f c;
 };
 
+// A vertex in front of the near plane, projected: pixel coordinates, 1/z and its colour.
+struct ScreenVertex {
+  float sx, sy, iz;
+  const V3f* c;
+};
+
 constexpr float kNear = kRasterNear;
 
-void RasterTriangle(const ClipVertex* v, const PinholeView& view, uint16_t label, RenderBuffers* buf) {
-  float sx[3], sy[3], iz[3];
-  for (int i = 0; i < 3; ++i) {
-    iz[i] = 1.0f / v[i].p.z();
-    sx[i] = view.fx * v[i].p.x() * iz[i] + view.cx;
-    sy[i] = view.fy * v[i].p.y() * iz[i] + view.cy;
-  }
+inline ScreenVertex Project(const V3f& p, const V3f* c, const PinholeView& view) {
+  ScreenVertex s;
+  s.iz = 1.0f / p.z();
+  s.sx = view.fx * p.x() * s.iz + view.cx;
+  s.sy = view.fy * p.y() * s.iz + view.cy;
+  s.c = c;
+  return s;
+}
+
+// static_cast<int>(std::ceil(v)) and static_cast<int>(std::floor(v)),
+// inline (without SSE4.1 std::ceil and std::floor are library calls).
+inline int CeilToInt(float v) {
+  if (!(std::abs(v) < 1.0e9f)) return static_cast<int>(std::ceil(v));
+  const int t = static_cast<int>(v);  // truncation; exact below 1e9 (floats from 2^24 up are integers)
+  return t + (static_cast<float>(t) < v);
+}
+
+inline int FloorToInt(float v) {
+  if (!(std::abs(v) < 1.0e9f)) return static_cast<int>(std::floor(v));
+  const int t = static_cast<int>(v);
+  return t - (static_cast<float>(t) > v);
+}
+
+void RasterTriangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2, uint16_t label,
+                    RenderBuffers* buf) {
+  const float sx[3] = {v0.sx, v1.sx, v2.sx}, sy[3] = {v0.sy, v1.sy, v2.sy}, iz[3] = {v0.iz, v1.iz, v2.iz};
   // Signed area; front faces are counter-clockwise in the image (y down) after culling.
   const float area = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
   if (!(area < 0)) return;  // back-facing or degenerate
   const float inv_area = 1.0f / area;
-  const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({sx[0], sx[1], sx[2]}))));
-  const int x1 = std::min(buf->width - 1, static_cast<int>(std::floor(std::max({sx[0], sx[1], sx[2]}))));
-  const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({sy[0], sy[1], sy[2]}))));
-  const int y1 = std::min(buf->height - 1, static_cast<int>(std::floor(std::max({sy[0], sy[1], sy[2]}))));
+  const int x0 = std::max(0, CeilToInt(std::min({sx[0], sx[1], sx[2]})));
+  const int x1 = std::min(buf->width - 1, FloorToInt(std::max({sx[0], sx[1], sx[2]})));
+  const int y0 = std::max(0, CeilToInt(std::min({sy[0], sy[1], sy[2]})));
+  const int y1 = std::min(buf->height - 1, FloorToInt(std::max({sy[0], sy[1], sy[2]})));
   if (x0 > x1 || y0 > y1) return;
   const bool colour = !buf->colour.empty();
   // Edge function e_i(x, y) for the edge opposite vertex i, normalised to barycentrics.
@@ -234,48 +264,115 @@ void RasterTriangle(const ClipVertex* v, const PinholeView& view, uint16_t label
     B[i] = (sx[k] - sx[j]) * inv_area;
     C[i] = (sx[j] * sy[k] - sx[k] * sy[j]) * inv_area;
   }
+  const V3f& c0 = *v0.c;
+  const V3f& c1 = *v1.c;
+  const V3f& c2 = *v2.c;
   const float eps = -1e-5f;
+  // One pixel whose barycentrics passed the edge test: the depth test and writes.
+  auto shade = [&](size_t i, float w0, float w1, float w2) {
+    const float inv = w0 * iz[0] + w1 * iz[1] + w2 * iz[2];
+    const float z = 1.0f / inv;
+    float& zb = buf->depth[i];
+    if (z >= zb) return;
+    zb = z;
+    buf->label[i] = label;
+    if (colour) {
+      // Perspective-correct colour.
+      const float a = w0 * iz[0] * z, b = w1 * iz[1] * z, c = w2 * iz[2] * z;
+      float* out = &buf->colour[3 * i];
+      for (int ch = 0; ch < 3; ++ch) out[ch] = a * c0[ch] + b * c1[ch] + c * c2[ch];
+    }
+  };
+#if defined(__SSE2__)
+  // Four rows at a time, one per SSE lane: each lane steps its row's
+  // barycentrics by the same float additions as the scalar loop below (so the
+  // same values and the same pixels pass), hiding the additions' latency.
+  const __m128 step0 = _mm_set1_ps(A[0]), step1 = _mm_set1_ps(A[1]), step2 = _mm_set1_ps(A[2]);
+  const __m128 eps4 = _mm_set1_ps(eps);
+  for (int y = y0; y <= y1; y += 4) {
+    const int rows = std::min(4, y1 - y + 1);
+    alignas(16) float s0[4], s1[4], s2[4];
+    for (int l = 0; l < 4; ++l) {
+      const int yy = y + std::min(l, rows - 1);  // lanes past the last row repeat it (masked out)
+      s0[l] = A[0] * x0 + B[0] * yy + C[0];
+      s1[l] = A[1] * x0 + B[1] * yy + C[1];
+      s2[l] = A[2] * x0 + B[2] * yy + C[2];
+    }
+    __m128 w0 = _mm_load_ps(s0), w1 = _mm_load_ps(s1), w2 = _mm_load_ps(s2);
+    const int lanes = (1 << rows) - 1;
+    const size_t row = static_cast<size_t>(y) * buf->width;
+    for (int x = x0; x <= x1; ++x) {
+      const __m128 outside =
+          _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(w0, eps4), _mm_cmplt_ps(w1, eps4)), _mm_cmplt_ps(w2, eps4));
+      int inside = ~_mm_movemask_ps(outside) & lanes;
+      if (inside) {
+        alignas(16) float u0[4], u1[4], u2[4];
+        _mm_store_ps(u0, w0);
+        _mm_store_ps(u1, w1);
+        _mm_store_ps(u2, w2);
+        do {
+          const int l = __builtin_ctz(static_cast<unsigned>(inside));
+          inside &= inside - 1;
+          shade(row + static_cast<size_t>(l) * buf->width + x, u0[l], u1[l], u2[l]);
+        } while (inside);
+      }
+      w0 = _mm_add_ps(w0, step0);
+      w1 = _mm_add_ps(w1, step1);
+      w2 = _mm_add_ps(w2, step2);
+    }
+  }
+#else
   for (int y = y0; y <= y1; ++y) {
     float w0 = A[0] * x0 + B[0] * y + C[0], w1 = A[1] * x0 + B[1] * y + C[1], w2 = A[2] * x0 + B[2] * y + C[2];
     const size_t row = static_cast<size_t>(y) * buf->width;
     for (int x = x0; x <= x1; ++x, w0 += A[0], w1 += A[1], w2 += A[2]) {
       if (w0 < eps || w1 < eps || w2 < eps) continue;
-      const float inv = w0 * iz[0] + w1 * iz[1] + w2 * iz[2];
-      const float z = 1.0f / inv;
-      float& zb = buf->depth[row + x];
-      if (z >= zb) continue;
-      zb = z;
-      buf->label[row + x] = label;
-      if (colour) {
-        // Perspective-correct colour.
-        const float a = w0 * iz[0] * z, b = w1 * iz[1] * z, c = w2 * iz[2] * z;
-        float* out = &buf->colour[3 * (row + x)];
-        for (int ch = 0; ch < 3; ++ch) out[ch] = a * v[0].c[ch] + b * v[1].c[ch] + c * v[2].c[ch];
-      }
+      shade(row + x, w0, w1, w2);
     }
   }
+#endif
 }
 
 }  // namespace
 
 void Rasterize(const Mesh& mesh, const PinholeView& view, RenderBuffers* buf, int first, int last) {
   if (last < 0) last = mesh.num_triangles();
+  if (first >= last) return;
+  // Every vertex the triangles use is transformed (and, in front of the near
+  // plane, projected) once, not once per triangle: the same arithmetic, so
+  // the same pixels.
+  int vmin = std::numeric_limits<int>::max(), vmax = -1;
+  for (int t = first; t < last; ++t)
+    for (int k = 0; k < 3; ++k) {
+      vmin = std::min(vmin, mesh.triangles[t][k]);
+      vmax = std::max(vmax, mesh.triangles[t][k]);
+    }
+  const int nv = vmax - vmin + 1;
+  thread_local std::vector<V3f> cam;
+  thread_local std::vector<ScreenVertex> screen;
+  cam.resize(nv);
+  screen.resize(nv);
+  for (int v = 0; v < nv; ++v) {
+    const V3f p = view.R * mesh.position[vmin + v] + view.t;
+    cam[v] = p;
+    if (p.z() >= kNear) screen[v] = Project(p, &mesh.colour[vmin + v], view);
+  }
   for (int t = first; t < last; ++t) {
     const Eigen::Vector3i& tri = mesh.triangles[t];
-    ClipVertex in[3];
-    int behind = 0;
-    for (int i = 0; i < 3; ++i) {
-      in[i].p = view.R * mesh.position[tri[i]] + view.t;
-      in[i].c = mesh.colour[tri[i]];
-      behind += in[i].p.z() < kNear;
-    }
+    const int i0 = tri[0] - vmin, i1 = tri[1] - vmin, i2 = tri[2] - vmin;
+    const int behind = (cam[i0].z() < kNear) + (cam[i1].z() < kNear) + (cam[i2].z() < kNear);
     if (behind == 3) continue;
     const uint16_t label = mesh.triangle_label[t];
     if (behind == 0) {
-      RasterTriangle(in, view, label, buf);
+      RasterTriangle(screen[i0], screen[i1], screen[i2], label, buf);
       continue;
     }
     // Sutherland–Hodgman against z = kNear: at most a quad, drawn as two triangles.
+    ClipVertex in[3];
+    for (int i = 0; i < 3; ++i) {
+      in[i].p = cam[tri[i] - vmin];
+      in[i].c = mesh.colour[tri[i]];
+    }
     ClipVertex poly[4];
     int n = 0;
     for (int i = 0; i < 3; ++i) {
@@ -290,12 +387,97 @@ void Rasterize(const Mesh& mesh, const PinholeView& view, RenderBuffers* buf, in
         ++n;
       }
     }
-    if (n >= 3) RasterTriangle(poly, view, label, buf);
-    if (n == 4) {
-      ClipVertex second[3] = {poly[0], poly[2], poly[3]};
-      RasterTriangle(second, view, label, buf);
+    ScreenVertex sv[4];
+    for (int i = 0; i < n; ++i) sv[i] = Project(poly[i].p, &poly[i].c, view);
+    if (n >= 3) RasterTriangle(sv[0], sv[1], sv[2], label, buf);
+    if (n == 4) RasterTriangle(sv[0], sv[2], sv[3], label, buf);
+  }
+}
+
+namespace {
+
+struct Fnv64 {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  void Add(const void* p, size_t n) {
+    // 8 bytes at a time (a mixing step per word), the tail bytewise.
+    const auto* b = static_cast<const unsigned char*>(p);
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      uint64_t w;
+      std::memcpy(&w, b + i, 8);
+      h = (h ^ w) * 0x100000001b3ULL;
+      h ^= h >> 29;
+    }
+    for (; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+  }
+  template <typename T>
+  void AddVector(const std::vector<T>& v) {
+    const uint64_t n = v.size();
+    Add(&n, sizeof n);
+    if (!v.empty()) Add(v.data(), v.size() * sizeof(T));
+  }
+};
+
+bool SameView(const PinholeView& a, const PinholeView& b) {
+  // Exact (bitwise) equality: the cached pixels are those of exactly this view.
+  return a.width == b.width && a.height == b.height && std::memcmp(&a.fx, &b.fx, sizeof(float)) == 0 &&
+         std::memcmp(&a.fy, &b.fy, sizeof(float)) == 0 && std::memcmp(&a.cx, &b.cx, sizeof(float)) == 0 &&
+         std::memcmp(&a.cy, &b.cy, sizeof(float)) == 0 && std::memcmp(a.R.data(), b.R.data(), 9 * sizeof(float)) == 0 &&
+         std::memcmp(a.t.data(), b.t.data(), 3 * sizeof(float)) == 0;
+}
+
+}  // namespace
+
+uint64_t MeshFingerprint(const Mesh& mesh) {
+  static_assert(sizeof(Eigen::Vector3f) == 12 && sizeof(Eigen::Vector3i) == 12, "packed Eigen vectors");
+  Fnv64 f;
+  f.AddVector(mesh.position);
+  f.AddVector(mesh.colour);
+  f.AddVector(mesh.triangles);
+  f.AddVector(mesh.triangle_label);
+  return f.h;
+}
+
+std::shared_ptr<const RenderBuffers> StaticLayerCache::Get(const Mesh& mesh, uint64_t fingerprint,
+                                                           const PinholeView& view, bool with_colour) {
+  std::lock_guard<std::mutex> lock(mu_);
+  ++clock_;
+  for (Entry& e : entries_) {
+    if (e.fingerprint == fingerprint && e.with_colour == with_colour && SameView(e.view, view)) {
+      e.last_use = clock_;
+      ++hits_;
+      return e.buffers;
     }
   }
+  ++misses_;
+  // Rendered under the lock: once per camera pose, and the other workers
+  // need the same layer anyway.
+  auto buf = std::make_shared<RenderBuffers>();
+  buf->Reset(view.width, view.height, with_colour);
+  Rasterize(mesh, view, buf.get());
+  if (entries_.size() >= capacity_ && !entries_.empty()) {
+    auto oldest = std::min_element(entries_.begin(), entries_.end(),
+                                   [](const Entry& a, const Entry& b) { return a.last_use < b.last_use; });
+    entries_.erase(oldest);
+  }
+  Entry e;
+  e.view = view;
+  e.with_colour = with_colour;
+  e.fingerprint = fingerprint;
+  e.last_use = clock_;
+  e.buffers = std::move(buf);
+  entries_.push_back(e);
+  return entries_.back().buffers;
+}
+
+int64_t StaticLayerCache::hits() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return hits_;
+}
+
+int64_t StaticLayerCache::misses() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return misses_;
 }
 
 }  // namespace orpose::synth

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "datasets/scene.h"
@@ -72,5 +74,45 @@ struct RenderBuffers {
 // Rasterises triangles [first, last) of `mesh` into `buf` (which keeps what
 // is already there: call Reset first for a fresh image).
 void Rasterize(const Mesh& mesh, const PinholeView& view, RenderBuffers* buf, int first = 0, int last = -1);
+
+// A 64-bit digest of everything Rasterize reads from a mesh (positions,
+// colours, triangles, labels).
+uint64_t MeshFingerprint(const Mesh& mesh);
+
+// The static layer: renders of a static mesh (the room and its furniture),
+// cached by camera pose. Cameras do not move within a group and only people
+// do, so a view-frame starts from a copy of the static layer and rasterises
+// just the people on top; the z-test (a pixel is overwritten only by a
+// strictly nearer surface, in draw order) makes that byte-identical to
+// resetting and drawing the static mesh and then the people
+// (tests/datasets/synth_test.cc checks it). Entries are keyed by the exact
+// view (size, intrinsics, pose), whether colour is rendered and the mesh's
+// fingerprint, so a moved camera or a changed mesh renders afresh. Thread-safe
+// (the generator's workers share one per group); holds at most `capacity`
+// layers, dropping the least recently used.
+class StaticLayerCache {
+ public:
+  explicit StaticLayerCache(size_t capacity = 16) : capacity_(capacity) {}
+  // `mesh` alone rendered from `view` into a fresh buffer (Reset, then
+  // Rasterize); `fingerprint` is MeshFingerprint(mesh).
+  std::shared_ptr<const RenderBuffers> Get(const Mesh& mesh, uint64_t fingerprint, const PinholeView& view,
+                                           bool with_colour);
+  int64_t hits() const;
+  int64_t misses() const;
+
+ private:
+  struct Entry {
+    PinholeView view;
+    bool with_colour = false;
+    uint64_t fingerprint = 0;
+    uint64_t last_use = 0;
+    std::shared_ptr<const RenderBuffers> buffers;
+  };
+  mutable std::mutex mu_;
+  size_t capacity_;
+  uint64_t clock_ = 0;
+  int64_t hits_ = 0, misses_ = 0;
+  std::vector<Entry> entries_;
+};
 
 }  // namespace orpose::synth

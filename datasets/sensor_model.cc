@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace orpose::synth {
 
@@ -100,8 +102,8 @@ const std::array<float, 4096>& NormalTable() {
 
 }  // namespace
 
-cv::Mat SimulateDepth(const RenderBuffers& r, const RenderBuffers& proj, const PinholeView& view,
-                      const std::vector<Label>& labels, const SensorOptions& o, uint64_t seed) {
+cv::Mat SimulateDepthReference(const RenderBuffers& r, const RenderBuffers& proj, const PinholeView& view,
+                               const std::vector<Label>& labels, const SensorOptions& o, uint64_t seed) {
   const int W = r.width, H = r.height;
   cv::Mat out(H, W, CV_16UC1, cv::Scalar(0));
   Rng rng(seed);
@@ -203,6 +205,202 @@ cv::Mat SimulateColour(const RenderBuffers& r, const SensorOptions& o, uint64_t 
         const float v = level + n * (read + shot * sqrt_gamma[idx]);
         row[x][2 - c] = RoundToByte(v);
       }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// MeasureDepth's result, and SimulateDepth's stored millimetres, depend on
+// the noisy disparity only through its rounded step k = RoundHalfAway(d *
+// subpixel): mm[k] is the uint16 written for step k (0: no depth), computed
+// with exactly MeasureDepth's and SimulateDepthReference's expressions. The
+// depth fb / (k / subpixel) never increases with k (both divisions are
+// correctly rounded, hence monotonic), so every step past kmax lies below
+// min_range, and k <= 0 is dq <= 0: no depth either.
+struct DepthStepTable {
+  std::vector<uint16_t> mm;
+  double kmax = 0;
+};
+
+DepthStepTable MakeDepthStepTable(const SensorOptions& o) {
+  DepthStepTable t;
+  const double fb = o.focal_px * o.baseline_m;
+  t.mm.push_back(0);
+  for (int64_t k = 1; k < (int64_t{1} << 26); ++k) {
+    const double dq = static_cast<double>(k) / o.subpixel;
+    const double zm = fb / dq;
+    if (zm < o.min_range_m) break;
+    t.mm.push_back(zm > o.max_range_m || zm <= 0
+                       ? uint16_t{0}
+                       : static_cast<uint16_t>(std::min(65535.0, RoundHalfAway(zm * 1000))));
+  }
+  t.kmax = static_cast<double>(t.mm.size() - 1);
+  return t;
+}
+
+}  // namespace
+
+cv::Mat SimulateDepth(const RenderBuffers& r, const RenderBuffers& proj, const PinholeView& view,
+                      const std::vector<Label>& labels, const SensorOptions& o, uint64_t seed) {
+  // SimulateDepthReference, restructured: the same expressions per pixel (so
+  // the same floats) and the same noise draws in the same order (one Normal
+  // per pixel that reaches the depth model, in raster order). Per row: (a) a
+  // branch-free pass (vectorised) over the neighbourhood, incidence angle and
+  // projector coordinates; (b) a scalar pass for materials, shadows and
+  // flying pixels that collects the surviving pixels; (c) the depth model on
+  // them.
+  const int W = r.width, H = r.height;
+  cv::Mat out(H, W, CV_16UC1, cv::Scalar(0));
+  if (W <= 0 || H <= 0) return out;
+  Rng rng(seed);
+  const uint64_t blob_seed = Mix64(seed ^ 0xb10bULL), fly_seed = Mix64(seed ^ 0xf1ULL);
+  const bool shadows = o.projector_shadows && !proj.depth.empty();
+  const float b = static_cast<float>(o.baseline_m);
+  const float jump = 0.1f;
+  const float kMaxFinite = std::numeric_limits<float>::max();  // |v| <= this: std::isfinite(v)
+  const double fb = o.focal_px * o.baseline_m;
+  const double subpixel = o.subpixel;
+  const DepthStepTable steps = MakeDepthStepTable(o);
+  const int64_t kmax = static_cast<int64_t>(steps.kmax);
+  // For a float c, c < grazing_cos (a double) exactly when c < grazing: the
+  // least float >= grazing_cos.
+  float grazing = static_cast<float>(o.grazing_cos);
+  if (static_cast<double>(grazing) < o.grazing_cos) grazing = std::nextafter(grazing, std::numeric_limits<float>::infinity());
+
+  // Materials per label: the dark-material dropout probability (specular
+  // surfaces add their incidence-dependent share per pixel).
+  const size_t num_labels = labels.size();
+  std::vector<double> dark_p(num_labels, 0.0);
+  std::vector<uint8_t> specular(num_labels, 0);
+  bool any_dropout = false;
+  for (size_t k = 0; k < num_labels; ++k) {
+    const Material& m = labels[k].material;
+    if (m.ir_reflectance < o.dark_ir_threshold)
+      dark_p[k] = o.dark_dropout * (1 - m.ir_reflectance / o.dark_ir_threshold);
+    specular[k] = m.specular;
+    any_dropout = any_dropout || dark_p[k] > 0 || m.specular;
+  }
+  // BlobField's lattice, hashed once (cell 7 px).
+  constexpr int kCell = 7;
+  const int nx = (W - 1) / kCell + 2, ny = (H - 1) / kCell + 2;
+  std::vector<float> lattice;
+  if (any_dropout) {
+    lattice.resize(static_cast<size_t>(nx) * ny);
+    for (int cy = 0; cy < ny; ++cy)
+      for (int cx = 0; cx < nx; ++cx)
+        lattice[static_cast<size_t>(cy) * nx + cx] = static_cast<float>(HashUniform(blob_seed, cx, cy));
+  }
+  // Per column: the ray's x / z and the blob cell.
+  std::vector<float> ray_x(W), frac_x(W);
+  std::vector<int> cell_x(W);
+  for (int x = 0; x < W; ++x) {
+    ray_x[x] = (x - view.cx) / view.fx;
+    cell_x[x] = x / kCell;
+    frac_x[x] = static_cast<float>(x % kCell) / kCell;
+  }
+  // Per row: the depth row padded by its edge values (a missing neighbour is
+  // the pixel itself), pass (a)'s results, the surviving pixels.
+  std::vector<float> pad(W + 2), far_a(W), cos_a(W), su_a(W), sv_a(W);
+  std::vector<uint8_t> ok_a(W);
+  std::vector<int> cand_x(W);
+  std::vector<float> cand_z(W);
+  std::vector<double> disparity(W), noise(W);
+  for (int y = 0; y < H; ++y) {
+    const float* zrow = r.depth.data() + static_cast<size_t>(y) * W;
+    const float* zup = y > 0 ? zrow - W : zrow;
+    const float* zdown = y + 1 < H ? zrow + W : zrow;
+    const uint16_t* lrow = r.label.data() + static_cast<size_t>(y) * W;
+    std::copy(zrow, zrow + W, pad.begin() + 1);
+    pad[0] = zrow[0];
+    pad[W + 1] = zrow[W - 1];
+    const float ray_y = (y - view.cy) / view.fy;
+    const float* zp = pad.data();
+
+    // (a) Neighbourhood: discontinuities for flying pixels, slope for the
+    // incidence angle; the projector's pixel coordinates.
+    for (int x = 0; x < W; ++x) {
+      const float zl = zp[x], z = zp[x + 1], zr = zp[x + 2], zu = zup[x], zd = zdown[x];
+      float far = z;
+      far = (std::abs(zl) <= kMaxFinite) & (zl - z > jump) & (zl > far) ? zl : far;
+      far = (std::abs(zr) <= kMaxFinite) & (zr - z > jump) & (zr > far) ? zr : far;
+      far = (std::abs(zu) <= kMaxFinite) & (zu - z > jump) & (zu > far) ? zu : far;
+      far = (std::abs(zd) <= kMaxFinite) & (zd - z > jump) & (zd > far) ? zd : far;
+      const bool gl = (std::abs(zl) <= kMaxFinite) & (std::abs(zl - z) < jump);
+      const bool gr = (std::abs(zr) <= kMaxFinite) & (std::abs(zr - z) < jump);
+      const bool gu = (std::abs(zu) <= kMaxFinite) & (std::abs(zu - z) < jump);
+      const bool gd = (std::abs(zd) <= kMaxFinite) & (std::abs(zd - z) < jump);
+      // slope(a, c) of the reference, every candidate computed (no branches).
+      const float sx_both = (zr - zl) / 2, sx_r = zr - z, sx_l = z - zl;
+      const float sy_both = (zd - zu) / 2, sy_d = zd - z, sy_u = z - zu;
+      const float sx = gl & gr ? sx_both : gr ? sx_r : gl ? sx_l : 0.0f;
+      const float sy = gu & gd ? sy_both : gd ? sy_d : gu ? sy_u : 0.0f;
+      const float gx = sx * view.fx / z, gy = sy * view.fy / z;
+      const float cos_inc = 1.0f / std::sqrt(1 + gx * gx + gy * gy);
+      far_a[x] = far;
+      cos_a[x] = cos_inc;
+      ok_a[x] = (std::abs(z) <= kMaxFinite) & !(cos_inc < grazing);
+      const float X = ray_x[x] * z, Y = ray_y * z;
+      const float Xp = X - b;
+      su_a[x] = view.fx * Xp / z + view.cx;
+      sv_a[x] = view.fy * Y / z + view.cy;
+    }
+
+    // (b) Materials, projector shadows, flying pixels.
+    int n = 0;
+    for (int x = 0; x < W; ++x) {
+      if (!ok_a[x]) continue;
+      float z = zp[x + 1];
+      const uint16_t lab = lrow[x];
+      if (lab != kNoLabel && lab < num_labels) {
+        double p = dark_p[lab];
+        if (specular[lab]) p = std::max(p, o.specular_dropout * (0.5 + 0.5 * cos_a[x]));
+        if (p > 0) {
+          // BlobField(blob_seed, x, y, 7) from the lattice.
+          const float* lat0 = lattice.data() + static_cast<size_t>(y / kCell) * nx;
+          const float* lat1 = lat0 + nx;
+          const float fy = static_cast<float>(y % kCell) / kCell;
+          const int cx = cell_x[x];
+          const float fx = frac_x[x];
+          const float a = lat0[cx], bb = lat0[cx + 1], c = lat1[cx], d = lat1[cx + 1];
+          const float blob = (a * (1 - fx) + bb * fx) * (1 - fy) + (c * (1 - fx) + d * fx) * fy;
+          if (blob < p) continue;
+        }
+      }
+      // Projector shadow: is the point the first surface along the projector's ray?
+      if (shadows) {
+        const int u = static_cast<int>(LRoundHalfAway(su_a[x]));
+        const int v = static_cast<int>(LRoundHalfAway(sv_a[x]));
+        if (u >= 0 && u < W && v >= 0 && v < H) {
+          const float zproj = proj.depth[static_cast<size_t>(v) * W + u];
+          if (zproj < z - (0.01f + 0.01f * z)) continue;
+        }
+      }
+      const float far = far_a[x];
+      if (far > z && HashUniform(fly_seed, x, y) < o.flying_pixel_prob) {
+        z += static_cast<float>(HashUniform(fly_seed, y + 7919, x)) * (far - z);
+      }
+      if (!(z > 0) || !std::isfinite(z)) continue;  // MeasureDepth's guard: no depth, no draw
+      cand_x[n] = x;
+      cand_z[n] = z;
+      ++n;
+    }
+
+    // (c) The depth model (MeasureDepth) on the surviving pixels, in order:
+    // noise-free disparities, the row's noise draws, then the rounded
+    // disparity step (RoundHalfAway, branch-free) and its depth.
+    for (int j = 0; j < n; ++j) disparity[j] = fb / static_cast<double>(cand_z[j]);
+    for (int j = 0; j < n; ++j) noise[j] = rng.Normal();
+    uint16_t* row = out.ptr<uint16_t>(y);
+    for (int j = 0; j < n; ++j) {
+      const double d = disparity[j] + o.sigma_disparity_px * noise[j];
+      const double q = d * subpixel;
+      if (!(std::abs(q) < 4.0e15)) continue;  // RoundHalfAway(q) is then outside [1, kmax]
+      int64_t k = static_cast<int64_t>(q);
+      const double f = q - static_cast<double>(k);
+      k += static_cast<int64_t>(f >= 0.5) - static_cast<int64_t>(f <= -0.5);
+      if (k >= 1 && k <= kmax) row[cand_x[j]] = steps.mm[static_cast<size_t>(k)];
     }
   }
   return out;

@@ -73,4 +73,14 @@ cv::Mat SimulateDepth(const RenderBuffers& render, const RenderBuffers& projecto
 // Simulated 8-bit BGR image of the render (before JPEG).
 cv::Mat SimulateColour(const RenderBuffers& render, const SensorOptions& o, uint64_t seed);
 
+// The reference implementation of SimulateDepth: the model written out per
+// pixel as above (MeasureDepth per pixel, the blob field hashed per pixel).
+// SimulateDepth gives the same bytes faster (a vectorised pass over the
+// neighbourhood and incidence, the blob lattice hashed once, per-row and
+// per-column tables, a per-disparity-step depth table in place of
+// MeasureDepth's divisions, the same noise draws in the same order);
+// tests/datasets/synth_test.cc compares them, the benchmark times both.
+cv::Mat SimulateDepthReference(const RenderBuffers& render, const RenderBuffers& projector, const PinholeView& view,
+                               const std::vector<Label>& labels, const SensorOptions& o, uint64_t seed);
+
 }  // namespace orpose::synth

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -291,6 +294,152 @@ TEST(SynthTest, BoundingBoxTruthMatchesFullImageReference) {
   Rasterize(fr.mesh, view, &full);
   ExpectSameTruth(ComputeViewTruth(fr.mesh, fr.labels, fr.people, view, full, o.min_visible_pixels, &scratch),
                   ComputeViewTruth(fr.mesh, fr.labels, fr.people, view, full, o.min_visible_pixels, &scratch, true));
+}
+
+void ExpectSameViews(const FrameResult& a, const FrameResult& b) {
+  ASSERT_EQ(a.views.size(), b.views.size());
+  for (size_t c = 0; c < a.views.size(); ++c) {
+    const ViewFrame& u = a.views[c];
+    const ViewFrame& v = b.views[c];
+    EXPECT_EQ(u.render.width, v.render.width);
+    EXPECT_EQ(u.render.height, v.render.height);
+    // Bitwise (inf == inf; a NaN would differ).
+    ASSERT_EQ(u.render.depth.size(), v.render.depth.size());
+    EXPECT_EQ(0, std::memcmp(u.render.depth.data(), v.render.depth.data(), u.render.depth.size() * sizeof(float)))
+        << "view " << c;
+    EXPECT_EQ(u.render.label, v.render.label) << "view " << c;
+    ASSERT_EQ(u.render.colour.size(), v.render.colour.size());
+    EXPECT_EQ(0, std::memcmp(u.render.colour.data(), v.render.colour.data(), u.render.colour.size() * sizeof(float)))
+        << "view " << c;
+    EXPECT_EQ(0, cv::norm(u.depth, v.depth, cv::NORM_INF)) << "view " << c;
+    EXPECT_EQ(0, cv::norm(u.colour, v.colour, cv::NORM_INF)) << "view " << c;
+    ExpectSameTruth(u.truth, v.truth);
+  }
+}
+
+// The static layer (the room and furniture rendered once per camera pose and
+// copied into every view-frame, GroupPlan::static_layers) gives the same
+// bytes as drawing the static mesh into every view-frame and projector view;
+// and the fast depth model the same as the reference one. A moved camera or
+// a changed static mesh is rendered afresh, not served stale.
+TEST(SynthTest, StaticLayerCacheGivesTheSameBytesAsRenderingWithoutIt) {
+  SynthOptions o = Demo();
+  GroupPlan plan;
+  ASSERT_TRUE(PlanGroup(o, 0, nullptr, &plan).ok());
+  RenderFrameOptions uncached;
+  uncached.static_cache = false;
+  uncached.reference_sensor = true;
+  const int n = static_cast<int>(plan.frames.size());
+  int people = 0;
+  for (int i = 0; i < n; ++i) {
+    FrameResult fast, slow;
+    RenderFrame(o, plan, i, &fast);
+    RenderFrame(o, plan, i, &slow, uncached);
+    ExpectSameViews(fast, slow);
+    people += static_cast<int>(fast.people.size());
+  }
+  EXPECT_GT(people, 0);
+  const size_t cams = plan.rig.cameras.size();
+  EXPECT_EQ(plan.static_layers->misses(), static_cast<int64_t>(2 * cams)) << "camera + projector view per camera";
+  EXPECT_EQ(plan.static_layers->hits(), static_cast<int64_t>(2 * cams * (n - 1)));
+
+  // A copy of the plan shares the cache; moving its first camera renders a new layer.
+  GroupPlan moved = plan;
+  moved.rig.cameras[0].cam_to_room.translation() += Eigen::Vector3d(0.3, -0.2, 0.0);
+  const int64_t misses = plan.static_layers->misses();
+  FrameResult a, b;
+  RenderFrame(o, moved, n - 1, &a);
+  RenderFrame(o, moved, n - 1, &b, uncached);
+  ExpectSameViews(a, b);
+  EXPECT_EQ(moved.static_layers->misses(), misses + 2);
+  // So does a changed static mesh (another colour, another position).
+  moved.static_mesh.colour[0] = Eigen::Vector3f(1, 0, 1);
+  moved.static_mesh.position[1] += Eigen::Vector3f(0.01f, 0, 0);
+  RenderFrame(o, moved, n - 1, &a);
+  RenderFrame(o, moved, n - 1, &b, uncached);
+  ExpectSameViews(a, b);
+  EXPECT_EQ(moved.static_layers->misses(), misses + 2 + 2 * static_cast<int64_t>(cams));
+  // No projector shadows: no projector layers.
+  o.sensor.projector_shadows = false;
+  GroupPlan flat = plan;
+  flat.static_layers = std::make_shared<StaticLayerCache>();
+  RenderFrame(o, flat, n - 1, &a);
+  RenderFrame(o, flat, n - 1, &b, uncached);
+  ExpectSameViews(a, b);
+  EXPECT_EQ(flat.static_layers->misses(), static_cast<int64_t>(cams));
+}
+
+// The restructured depth model gives the reference's bytes for every option
+// the table and the vectorised pass depend on, on rendered views and on
+// buffers with holes, NaNs, tiny and far depths and unknown labels.
+TEST(SensorModelTest, FastDepthModelMatchesTheReference) {
+  const SynthOptions base = Demo();
+  GroupPlan plan;
+  ASSERT_TRUE(PlanGroup(base, 0, nullptr, &plan).ok());
+  FrameResult fr;
+  int i = 0;
+  for (; i < static_cast<int>(plan.frames.size()); ++i) {
+    RenderFrame(base, plan, i, &fr);
+    if (!fr.people.empty()) break;
+  }
+  ASSERT_FALSE(fr.people.empty());
+  std::vector<SensorOptions> variants(1, base.sensor);
+  auto add = [&](auto change) {
+    SensorOptions s = base.sensor;
+    change(&s);
+    variants.push_back(s);
+  };
+  add([](SensorOptions* s) { s->subpixel = 1; });
+  add([](SensorOptions* s) { s->subpixel = 10; s->sigma_disparity_px = 0.3; });
+  add([](SensorOptions* s) { s->sigma_disparity_px = 0; });
+  add([](SensorOptions* s) { s->min_range_m = 1.7; s->max_range_m = 3.1; });
+  add([](SensorOptions* s) { s->projector_shadows = false; });
+  add([](SensorOptions* s) { s->baseline_m = 0.3; s->focal_px = 1500; });
+  add([](SensorOptions* s) { s->dark_ir_threshold = 0.9; s->dark_dropout = 1; s->specular_dropout = 1; });
+  add([](SensorOptions* s) { s->grazing_cos = 0.7; s->flying_pixel_prob = 1; });
+  add([](SensorOptions* s) { s->grazing_cos = 0.1 + 1e-9; s->flying_pixel_prob = 0; });
+  for (size_t c = 0; c < fr.views.size(); ++c) {
+    const PinholeView view = PinholeView::FromCalibration(plan.rig.cameras[c]);
+    RenderBuffers proj;
+    proj.Reset(view.width, view.height, false);
+    const PinholeView pv = view.Shifted(Eigen::Vector3f(static_cast<float>(base.sensor.baseline_m), 0, 0));
+    Rasterize(plan.static_mesh, pv, &proj);
+    Rasterize(fr.mesh, pv, &proj);
+    for (size_t k = 0; k < variants.size(); ++k) {
+      const uint64_t seed = 1000 * c + k;
+      const cv::Mat fast = SimulateDepth(fr.views[c].render, proj, view, fr.labels, variants[k], seed);
+      const cv::Mat ref = SimulateDepthReference(fr.views[c].render, proj, view, fr.labels, variants[k], seed);
+      EXPECT_EQ(0, cv::countNonZero(fast != ref)) << "view " << c << ", variant " << k;
+      if (k == 0) {
+        EXPECT_GT(cv::countNonZero(fast), static_cast<int>(fast.total() / 2));
+      }
+    }
+  }
+  // Odd buffers: small, with infinities, NaNs, depths at and below the near
+  // plane and beyond range, labels unknown to the table; no projector.
+  RenderBuffers odd;
+  odd.Reset(37, 23, true);
+  Rng rng(7);
+  for (size_t p = 0; p < odd.depth.size(); ++p) {
+    const double u = rng.Uniform();
+    odd.depth[p] = u < 0.1   ? std::numeric_limits<float>::infinity()
+                   : u < 0.15 ? std::numeric_limits<float>::quiet_NaN()
+                   : u < 0.2  ? static_cast<float>(rng.Uniform(0.0, 0.06))
+                   : u < 0.25 ? static_cast<float>(rng.Uniform(4.4, 30.0))
+                              : static_cast<float>(1.0 + 0.02 * (p % 37) + rng.Uniform(0.0, 0.3));
+    odd.label[p] = static_cast<uint16_t>(rng.Uniform() < 0.1 ? kNoLabel : rng.Int(0, static_cast<int>(fr.labels.size()) + 3));
+  }
+  PinholeView small;
+  small.width = 37;
+  small.height = 23;
+  small.fx = small.fy = 30;
+  small.cx = 18;
+  small.cy = 11;
+  for (size_t k = 0; k < variants.size(); ++k) {
+    const cv::Mat fast = SimulateDepth(odd, RenderBuffers(), small, fr.labels, variants[k], k);
+    const cv::Mat ref = SimulateDepthReference(odd, RenderBuffers(), small, fr.labels, variants[k], k);
+    EXPECT_EQ(0, cv::countNonZero(fast != ref)) << "odd buffer, variant " << k;
+  }
 }
 
 TEST(SensorModelTest, DepthNoiseFollowsTheStructuredLightModel) {
