@@ -5,7 +5,7 @@
 #   for d in 1 2 3 4 5 6 7; do
 #     orpose run configs/experiments/seq-temporal.yaml \
 #       --set recording=workspace/synth-seq/day$d; done
-# (scripts/experiments/temporal.sh does this and the evaluation.)
+# (scripts/experiment_temporal.sh does this and the experiments.)
 include: ../site-defaults.yaml
 workspace: ../../workspace
 recording: ../../workspace/synth-seq/day1

@@ -1,7 +1,7 @@
 # The chapter-4 experiments (thesis §4.3) on the synthetic seq preset:
 #   orpose synth configs/synth/seq.yaml --out workspace/synth-seq
 #   orpose experiment temporal configs/experiments/temporal-ch4.yaml
-# (scripts/experiments/temporal.sh does both.) The per-view chain runs once
+# (scripts/experiment_temporal.sh does both.) The per-view chain runs once
 # per sequence through seq-temporal.yaml and is cached; the experiments then
 # re-solve the MRF under each setting. Paths are relative to this file.
 pipeline: seq-temporal.yaml

@@ -19,13 +19,17 @@ constexpr int kParent[kNumJoints] = {1, -1, 1, 1, 1, 1, 2, 3, 6, 7};
 
 // The default upright model of §4.2.2: standing, arms by the side; offsets
 // from the neck in the person's frame (x right, y forward, z up), metres.
+// Its part lengths are the means of MVOR's real 3D annotations
+// (camma_mvor_2018.json, ~1060 skeletons): head-neck 0.12, neck-shoulder
+// 0.19, neck-hip 0.51, shoulder-elbow 0.24, elbow-wrist 0.18 (MVOR's head
+// joint sits ~12 cm above the neck, not at the top of the skull).
 const std::array<Eigen::Vector3d, kNumJoints> kUpright = {{
-    {0, 0, 0.22},                                // head
+    {0, 0, 0.12},                                // head
     {0, 0, 0},                                   // neck
-    {-0.18, 0, -0.03},  {0.18, 0, -0.03},        // shoulders
-    {-0.11, 0, -0.50},  {0.11, 0, -0.50},        // hips
-    {-0.20, 0, -0.31},  {0.20, 0, -0.31},        // elbows
-    {-0.21, 0, -0.56},  {0.21, 0, -0.56},        // wrists
+    {-0.19, 0, -0.02},  {0.19, 0, -0.02},        // shoulders
+    {-0.11, 0, -0.498}, {0.11, 0, -0.498},       // hips
+    {-0.20, 0, -0.26},  {0.20, 0, -0.26},        // elbows
+    {-0.20, 0, -0.44},  {0.20, 0, -0.44},        // wrists
 }};
 
 double Seconds(std::chrono::steady_clock::time_point t0) {
@@ -161,6 +165,32 @@ std::vector<double> DefaultMeanLengths(int root) {
 }
 
 const std::array<Eigen::Vector3d, kNumJoints>& DefaultUprightOffsets() { return kUpright; }
+
+std::vector<double> MeanLengthsFromPoses(const std::vector<Pose3>& poses, int root) {
+  const std::array<int, kNumJoints> parent = TrackerParents(root);
+  std::vector<double> mu = DefaultMeanLengths(root);
+  for (int q = 0; q < kNumJoints; ++q) {
+    if (parent[q] < 0) continue;
+    double sum = 0;
+    int n = 0;
+    for (const Pose3& p : poses) {
+      if (!HasJoint(p, q) || !HasJoint(p, parent[q])) continue;
+      sum += (p[q] - p[parent[q]]).norm();
+      ++n;
+    }
+    if (n > 0) mu[q] = sum / n;
+  }
+  return mu;
+}
+
+std::vector<double> MeanLengthsFromEndpoints(const std::vector<PersonEndpoints>& people, int root) {
+  std::vector<Pose3> poses;
+  for (const PersonEndpoints& p : people) {
+    poses.push_back(p.first);
+    if (p.fixed_last) poses.push_back(p.last);
+  }
+  return MeanLengthsFromPoses(poses, root);
+}
 
 double FacingAngle(const Pose3& pose) {
   if (!HasJoint(pose, kLeftShoulder) || !HasJoint(pose, kRightShoulder)) return 0;

@@ -59,7 +59,7 @@ struct TrackerOptions {
   TemporalEnergyParams energy;
   ScheduleOptions schedule;
   TrwsOptions trws;
-  std::vector<double> mean_length_m;  // μ per part to its parent; empty = built-in adult defaults
+  std::vector<double> mean_length_m;  // μ per part to its parent; empty = DefaultMeanLengths (MVOR's means)
 
   bool Check(std::string* why) const;  // schedule, energy, trws, root, mean_length_m size
 };
@@ -73,6 +73,14 @@ std::vector<double> DefaultMeanLengths(int root = kNeck);
 // The upright default model, offsets from the neck in the person's frame
 // (x right, y forward, z up), metres.
 const std::array<Eigen::Vector3d, kNumJoints>& DefaultUprightOffsets();
+
+// μ of eq. 4.5 measured on given poses: per part, the mean distance to its
+// parent over the poses that have both (DefaultMeanLengths where none has).
+// From the endpoints: the given first and (fixed) last poses of every person
+// of the sequence, the sequence's own average kinematic model (§4.2.3.2:
+// lengths "do not vary much across persons", so one model serves all).
+std::vector<double> MeanLengthsFromPoses(const std::vector<Pose3>& poses, int root = kNeck);
+std::vector<double> MeanLengthsFromEndpoints(const std::vector<PersonEndpoints>& people, int root = kNeck);
 
 // The person's facing as a rotation angle about z: the default model's
 // +x (person's right) maps to the direction left_shoulder -> right_shoulder

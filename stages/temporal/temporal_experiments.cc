@@ -104,6 +104,13 @@ Cell ErrorCell(const std::vector<double>& v) {
   return s.n ? eval::MeanStdCell(s.mean, s.std, static_cast<int>(s.n), 3) : eval::NumberCell(NAN, 3);
 }
 
+// 0.2 -> "0.2" (std::to_string prints "0.200000").
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 double Max(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
 
 }  // namespace
@@ -130,15 +137,17 @@ SequenceRun RunSequence(const ExperimentSequence& seq, const std::vector<std::ve
   SequenceRun run;
   auto t0 = std::chrono::steady_clock::now();
   const int n = seq.num_frames();
+  TrackerOptions tracker = o;
+  if (tracker.mean_length_m.empty()) tracker.mean_length_m = MeanLengthsFromEndpoints(seq.people, o.root);
   // Persons are independent MRFs (§4.2): tracked in parallel, merged in order.
   run.tracks.resize(seq.people.size());
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ParallelFor(static_cast<int>(seq.people.size()), threads, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
       const PersonEndpoints& p = seq.people[i];
-      std::vector<Pose3> init = InitialTrack(p, blobs, n, o);
+      std::vector<Pose3> init = InitialTrack(p, blobs, n, tracker);
       if (!noise_parts.empty()) init = AddUniformNoise(init, noise_parts, noise_m, p.fixed_last, seed + p.id);
-      run.tracks[i] = TrackPerson(p, blobs, n, o, &init);
+      run.tracks[i] = TrackPerson(p, blobs, n, tracker, &init);
     }
   });
   for (size_t i = 0; i < seq.people.size(); ++i) {
@@ -225,7 +234,7 @@ void PerSequence(const TemporalExperimentOptions& o, const std::vector<Experimen
   if (o.compare_gamma > 0) t.rows.back().push_back(ErrorCell(all_alt.All()));
   t.notes.push_back("Error: mean ± std of the 3D distance to the ground truth over every person, part and frame, "
                     "the fixed first/last frames excluded (§4.3.1). Misdetection: annotated parts with no blob "
-                    "within " + std::to_string(o.misdetection_distance_m) + " m (Table 4.1).");
+                    "within " + Num(o.misdetection_distance_m) + " m (Table 4.1).");
   plot.series = {before, after};
   if (o.compare_gamma > 0) plot.series.push_back(after_alt);
   plot.y_max = std::max({Max(before.y), Max(after.y), after_alt.y.empty() ? 0.0 : Max(after_alt.y)}) * 1.15;
@@ -282,7 +291,7 @@ void SamplingSweep(const TemporalExperimentOptions& o, const std::vector<Experim
     row.push_back(eval::NumberCell(secs[1], 1));
     t.rows.push_back(row);
   }
-  t.notes.push_back("n = round(" + std::to_string(o.sampling_sweep.radius_m) +
+  t.notes.push_back("n = round(" + Num(o.sampling_sweep.radius_m) +
                     " / s): the initial search radius is about that (§4.3.2); dense sets above " +
                     std::to_string(o.sampling_sweep.max_dense_labels) + " labels are skipped.");
   r->tables.push_back(t);
@@ -355,8 +364,8 @@ void NoisyInit(const TemporalExperimentOptions& o, const std::vector<ExperimentS
                    Summarise(run.optimized.All()).mean);
     }
   }
-  t.notes.push_back("Noise: per-axis uniform in [-" + std::to_string(o.noisy_init.noise_m) + ", " +
-                    std::to_string(o.noisy_init.noise_m) +
+  t.notes.push_back("Noise: per-axis uniform in [-" + Num(o.noisy_init.noise_m) + ", " +
+                    Num(o.noisy_init.noise_m) +
                     "] m added to the initial positions of every non-fixed frame (§4.3.4); the single-part "
                     "rows are errors of that part only.");
   r->tables.push_back(t);

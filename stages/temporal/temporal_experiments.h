@@ -58,7 +58,8 @@ struct SequenceRun {
 };
 
 // Tracks every person of `seq` with `blobs` and `o`; `noise_parts` non-empty
-// adds AddUniformNoise(noise_m) to the initialisation; the errors are taken
+// adds AddUniformNoise(noise_m) to the initialisation; μ (eq. 4.5) comes from
+// the given endpoint poses unless `o` sets it (MeanLengthsFromEndpoints); the errors are taken
 // over `eval_parts` (empty = all). Persons run on `threads` threads (0 = all
 // cores); the result does not depend on it.
 SequenceRun RunSequence(const ExperimentSequence& seq, const std::vector<std::vector<Blob>>& blobs,

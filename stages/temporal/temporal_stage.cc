@@ -137,6 +137,9 @@ void TemporalStageOptions::Describe(OptionsDescriber& d) {
   d.Field("score_offset", &score_offset, "blobs: offset of the vote weight's logistic");
   d.Field("blob_min_score", &blob_min_score, "blobs: candidates scoring below this cast no votes");
   d.Field("theta_m", &theta_m, "theta: trajectory sphere radius, metres (§4.2.1, thesis: 0.4)").Range(1e-3, 10);
+  d.Field("part_lengths", &part_lengths,
+          "mu of eq. 4.5: endpoints (mean over the given first/last poses of all persons) or default (MVOR's means)")
+      .OneOf({"endpoints", "default"});
   d.Field("part_neighbourhood", &part_neighbourhood,
           "a part's blob must lie within this times the mean part length of its parent (§4.2.2 \"average part "
           "size\"; 1 would cut off about half of the correct detections)")
@@ -265,8 +268,10 @@ ShardSummary TemporalStage::Run(StageContext& ctx, const ShardId& shard) {
                                   std::to_string(options_.min_score));
     }
   }
+  temporal::TrackerOptions tracker = to;
+  if (options_.part_lengths == "endpoints") tracker.mean_length_m = temporal::MeanLengthsFromEndpoints(people, to.root);
   std::vector<std::vector<Pose3>> initial;
-  for (const temporal::PersonEndpoints& p : people) initial.push_back(temporal::InitialTrack(p, blobs, nf, to));
+  for (const temporal::PersonEndpoints& p : people) initial.push_back(temporal::InitialTrack(p, blobs, nf, tracker));
   s.timings_s["init"] = Since(t0);
 
   // 3. The MRF over the sequence, per person (§4.2.3.4).
@@ -275,7 +280,7 @@ ShardSummary TemporalStage::Run(StageContext& ctx, const ShardId& shard) {
   // output does not depend on the thread count.
   std::vector<temporal::PersonTrack> tracks(people.size());
   ParallelFor(static_cast<int>(people.size()), ctx.threads(), [&](int b, int e) {
-    for (int i = b; i < e; ++i) tracks[i] = temporal::TrackPerson(people[i], blobs, nf, to, &initial[i]);
+    for (int i = b; i < e; ++i) tracks[i] = temporal::TrackPerson(people[i], blobs, nf, tracker, &initial[i]);
   });
   if (ctx.cancelled()) return ShardSummary::Failed("cancelled");
   s.timings_s["optimize"] = Since(t0);
@@ -304,7 +309,8 @@ ShardSummary TemporalStage::Run(StageContext& ctx, const ShardId& shard) {
   j["tracker_options"] = {
       {"endpoints", options_.endpoints}, {"theta_m", to.theta_m}, {"part_neighbourhood", to.part_neighbourhood},
       {"root", kJointNames[to.root]}, {"parent", std::vector<int>(parent.begin(), parent.end())},
-      {"mean_length_m", temporal::DefaultMeanLengths(to.root)}, {"robust_error", to.robust_error},
+      {"part_lengths", options_.part_lengths},
+      {"mean_length_m", tracker.mean_length_m.empty() ? temporal::DefaultMeanLengths(to.root) : tracker.mean_length_m}, {"robust_error", to.robust_error},
       {"lambda_k", to.energy.lambda_k}, {"lambda_t", to.energy.lambda_t}, {"beta", to.energy.beta},
       {"alpha", to.energy.alpha}, {"gamma", to.energy.gamma}, {"sampling", to.schedule.sampling},
       {"samples", to.schedule.samples}, {"initial_radius_m", to.schedule.initial_radius_m},

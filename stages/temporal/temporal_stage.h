@@ -26,6 +26,9 @@
 //   min_score, max_people   endpoints: detections (EndpointsFromDetections)
 //   cluster_radius_m, score_scale, score_offset, blob_min_score   blobs.h
 //   part_neighbourhood  §4.2.2 neighbourhood of a part around its parent, × μ
+//   part_lengths      μ of eq. 4.5: endpoints (the mean over the given first/
+//                     last poses of the sequence's persons) | default (MVOR's
+//                     mean 3D part lengths, sequence_tracker.h)
 //   theta_m, lambda_k, lambda_t, beta, alpha, gamma, robust_error   §4.2.1, eq. 4.1-4.4
 //   sampling, samples, initial_radius_m, shrink, min_radius_m   §4.2.3.4 schedule
 //   max_iterations    TRW-S iterations per schedule step
@@ -84,6 +87,7 @@ struct TemporalStageOptions {
   // Tracker (sequence_tracker.h); defaults are §4.3.1's.
   double theta_m = 0.4;
   double part_neighbourhood = 1.25;  // §4.2.2 neighbourhood = this × μ (sequence_tracker.h)
+  std::string part_lengths = "endpoints";  // μ: endpoints | default
   double lambda_k = 3.0, lambda_t = 3.0, beta = 5.0, alpha = 0.1, gamma = 1.01;
   bool robust_error = true;
   std::string sampling = "dense";
@@ -103,7 +107,7 @@ struct TemporalStageOptions {
 class TemporalStage : public StageWithOptions<TemporalStageOptions> {
  public:
   const char* type() const override { return "temporal"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }  // 2: MVOR's part lengths, part_lengths
   ShardScope scope() const override { return ShardScope::kWhole; }
   std::vector<std::string> default_inputs() const override { return {"pose3dps"}; }
   std::vector<std::string> KeyFiles() const override;

@@ -38,9 +38,18 @@ TEST(TemporalTracker, TreeAndDefaults) {
   EXPECT_EQ(TrackerParents(kHead)[kNeck], kHead);
   EXPECT_EQ(TrackerParents(kHead)[kHead], -1);
   const std::vector<double> mu = DefaultMeanLengths();
-  EXPECT_NEAR(mu[kHead], 0.22, 1e-12);
+  EXPECT_NEAR(mu[kHead], 0.12, 1e-12);  // MVOR's mean head-neck distance
   EXPECT_EQ(mu[kNeck], 0.0);
-  EXPECT_NEAR(DefaultMeanLengths(kHead)[kNeck], 0.22, 1e-12);
+  EXPECT_NEAR(DefaultMeanLengths(kHead)[kNeck], 0.12, 1e-12);
+  EXPECT_NEAR(mu[kLeftHip], 0.51, 0.005);
+  // Measured lengths: the mean over the poses with both joints, else the default.
+  Pose3 a = Upright(Vec(0, 0, 1.5), 0), b = a;
+  b[kHead] = b[kNeck] + Vec(0, 0, 0.2);
+  a[kLeftWrist] = Vec(NAN, NAN, NAN);
+  const std::vector<double> m = MeanLengthsFromPoses({a, b});
+  EXPECT_NEAR(m[kHead], 0.5 * (0.12 + 0.2), 1e-9);
+  EXPECT_NEAR(m[kLeftWrist], (b[kLeftWrist] - b[kLeftElbow]).norm(), 1e-12);
+  EXPECT_NEAR(MeanLengthsFromPoses({})[kLeftHip], mu[kLeftHip], 1e-12);
   // Facing: the model's +x (the person's right) onto left -> right shoulder.
   EXPECT_NEAR(FacingAngle(Upright(Vec(1, 2, 1.5), 0.7)), 0.7, 1e-12);
   EXPECT_NEAR(FacingAngle(Upright(Vec(0, 0, 1.5), -2.5)), -2.5, 1e-12);
@@ -85,7 +94,7 @@ TEST(TemporalTracker, PartsFromBlobsElseTheUprightDefaultOnTheCorrectSide) {
   auto blobs = NoBlobs(nf);
   auto at = [&](int f, int part) -> std::vector<Blob>& { return blobs[f * kNumJoints + part]; };
   at(1, kNeck) = {{Vec(1.1, 1, 1.5), 1.0}};
-  at(1, kHead) = {{Vec(1.1, 1, 1.75), 1.0}};
+  at(1, kHead) = {{Vec(1.1, 1, 1.63), 1.0}};
   at(1, kLeftShoulder) = {{Vec(1.1, 1 - 0.7, 1.5), 1.0},   // 0.7 m: outside the neighbourhood
                           {Vec(1.1, 1 - 0.17, 1.46), 0.2}};  // near: taken despite the lower confidence
   const TrackerOptions o;
@@ -101,7 +110,7 @@ TEST(TemporalTracker, PartsFromBlobsElseTheUprightDefaultOnTheCorrectSide) {
   EXPECT_TRUE(track[0][kRightElbow].isApprox(Upright(Vec(1, 1, 1.5), facing)[kRightElbow], 1e-12));
   const Pose3& x = track[1];
   EXPECT_EQ(x[kNeck], Vec(1.1, 1, 1.5));
-  EXPECT_EQ(x[kHead], Vec(1.1, 1, 1.75));
+  EXPECT_EQ(x[kHead], Vec(1.1, 1, 1.63));
   EXPECT_EQ(x[kLeftShoulder], Vec(1.1, 1 - 0.17, 1.46));
   // No blobs: the default, rotated to the facing; left parts at -y, right at +y.
   const Pose3 model = Upright(Vec(1.1, 1, 1.5), facing);
@@ -112,7 +121,7 @@ TEST(TemporalTracker, PartsFromBlobsElseTheUprightDefaultOnTheCorrectSide) {
   EXPECT_GT(x[kRightWrist].y(), 1 + 0.1);
   EXPECT_LT(x[kLeftHip].y(), 1.0);
   EXPECT_NEAR(x[kLeftWrist].x(), 1.1, 1e-12);
-  EXPECT_LT(x[kLeftWrist].z(), 1.0);  // arms down by the side
+  EXPECT_LT(x[kLeftWrist].z(), x[kLeftShoulder].z() - 0.35);  // arms down by the side
   // The left elbow and wrist hang off the chosen left shoulder blob.
   EXPECT_TRUE(x[kLeftElbow].isApprox(
       x[kLeftShoulder] + Eigen::AngleAxisd(facing, Vec::UnitZ()).toRotationMatrix() *
