@@ -24,3 +24,7 @@ trws: {max_iterations: 30}
 sampling_sweep: {sequence: 1, steps: [0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8], radius_m: 0.8, max_dense_labels: 125}
 robust_error: {sequence: 2}
 noisy_init: {sequences: [1, 2, 3], noise_m: 0.5, part: right_hip}
+# §4.3.1: the thesis tuned lambda, alpha, beta, gamma by grid search on S1;
+# Fig. 4.5 gets a column with the best of this grid and one with gamma 2.
+grid_search: {sequence: 1, lambda: [1, 3, 10], alpha: [0.1, 0.2], beta: [5], gamma: [1.01, 1.5, 2, 3]}
+compare_gamma: 2

@@ -18,6 +18,19 @@ bool SamplingSweepOptions::Check(std::string* why) const {
   return true;
 }
 
+bool GridSearchOptions::Check(std::string* why) const {
+  for (double g : gamma) {
+    if (!(g > 1)) return *why = "gamma: every value must exceed 1 (eq. 4.4)", false;
+  }
+  for (double a : alpha) {
+    if (!(a > 0)) return *why = "alpha: every value must be positive", false;
+  }
+  if (!lambda.empty() && (alpha.empty() || beta.empty() || gamma.empty())) {
+    return *why = "alpha, beta and gamma need at least one value each (or lambda: [] to skip the search)", false;
+  }
+  return true;
+}
+
 bool NoisyInitOptions::Check(std::string* why) const {
   if (JointIndex(part) < 0) {
     *why = "part: '" + part + "' is not an MVOR joint name (head, neck, left_shoulder, ..., right_wrist)";
@@ -55,6 +68,7 @@ void TemporalExperimentOptions::Describe(OptionsDescriber& d) {
   d.Group("sampling_sweep", &sampling_sweep, "Fig. 4.4: dense vs sparse sampling against the initial step");
   d.Group("robust_error", &robust_error, "Fig. 4.6: per-part error with and without the robust error");
   d.Group("noisy_init", &noisy_init, "Table 4.2: noisy initialisation");
+  d.Group("grid_search", &grid_search, "§4.3.1: the parameter grid search on one sequence");
 }
 
 bool TemporalExperimentOptions::Check(std::string* why) const {
@@ -67,8 +81,8 @@ bool TemporalExperimentOptions::Check(std::string* why) const {
     return false;
   }
   const int n = static_cast<int>(sequences.size());
-  if (sampling_sweep.sequence > n || robust_error.sequence > n) {
-    *why = "sampling_sweep.sequence / robust_error.sequence: only " + std::to_string(n) + " sequences are listed";
+  if (sampling_sweep.sequence > n || robust_error.sequence > n || grid_search.sequence > n) {
+    *why = "sampling_sweep.sequence / robust_error.sequence / grid_search.sequence: only " + std::to_string(n) + " sequences are listed";
     return false;
   }
   for (int s : noisy_init.sequences) {

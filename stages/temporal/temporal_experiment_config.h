@@ -57,6 +57,26 @@ struct NoisyInitOptions {
   bool Check(std::string* why) const;
 };
 
+// §4.3.1: the parameters "determined using grid search over a complete
+// sequence (S1)"; Fig. 4.5 gets a column with the best of the grid.
+struct GridSearchOptions {
+  int sequence = 1;
+  std::vector<double> lambda = {1, 3, 10};  // λk = λt
+  std::vector<double> alpha = {0.1, 0.2};
+  std::vector<double> beta = {5};
+  std::vector<double> gamma = {1.01, 1.5, 2, 3};
+
+  void Describe(OptionsDescriber& d) {
+    d.Field("sequence", &sequence, "the sequence searched on (1-based position in `sequences`), S1 in the thesis")
+        .Min(1);
+    d.Field("lambda", &lambda, "values of lambda_k = lambda_t (eq. 4.1); empty = no grid search");
+    d.Field("alpha", &alpha, "values of alpha (eq. 4.3)");
+    d.Field("beta", &beta, "values of beta (eq. 4.2)");
+    d.Field("gamma", &gamma, "values of gamma (eq. 4.4), each > 1");
+  }
+  bool Check(std::string* why) const;
+};
+
 struct TemporalExperimentOptions {
   std::string pipeline;   // pipeline config with a pose3dps stage (configs/experiments/seq-temporal.yaml)
   std::string dataset;    // the generator's output: annotations.json and <recording dirs>
@@ -82,6 +102,7 @@ struct TemporalExperimentOptions {
   SamplingSweepOptions sampling_sweep;
   RobustErrorOptions robust_error;
   NoisyInitOptions noisy_init;
+  GridSearchOptions grid_search;
 
   void Describe(OptionsDescriber& d);
   bool Check(std::string* why) const;

@@ -166,24 +166,29 @@ struct DetectorResults {
   json extra = json::object();
 };
 
-// Table 4.1 + Fig. 4.5 + the TRW-S report.
+// An extra "optimised" column of Fig. 4.5: a name and its tracker options.
+struct Variant {
+  std::string name;
+  TrackerOptions options;
+};
+
+// Table 4.1 + Fig. 4.5 (+ one column per variant) + the TRW-S report.
 void PerSequence(const TemporalExperimentOptions& o, const std::vector<ExperimentSequence>& seqs,
-                 const std::string& det, DetectorResults* r) {
+                 const std::string& det, const std::vector<Variant>& variants, DetectorResults* r) {
   const TrackerOptions tracker = o.Tracker();
   Table t;
   t.id = "fig_4_5_" + det;
   t.title = "Fig. 4.5 / Table 4.1 (" + det + " blobs): 3D part error per sequence, metres";
   t.header = {"sequence", "frames", "persons", "misdetection %", "initialisation", "optimised", "reduction %",
               "seconds"};
-  TrackerOptions alt = tracker;
-  alt.energy.gamma = o.compare_gamma;
-  const std::string alt_name = "optimised, gamma " + eval::NumberCell(o.compare_gamma, 2).text;
-  if (o.compare_gamma > 0) t.header.push_back(alt_name);
-  PartErrors all_alt;
+  for (const Variant& v : variants) t.header.push_back(v.name);
+  std::vector<PartErrors> all_variant(variants.size());
   eval::BarPlot plot;
   plot.title = "Fig. 4.5: mean 3D part error per sequence (" + det + " blobs)";
   plot.y_label = "error (m)";
-  eval::Series before{"initialisation", {}, {}}, after{"optimised", {}, {}}, after_alt{alt_name, {}, {}};
+  eval::Series before{"initialisation", {}, {}}, after{"optimised (thesis parameters)", {}, {}};
+  std::vector<eval::Series> after_variant;
+  for (const Variant& v : variants) after_variant.push_back({v.name, {}, {}});
   PartErrors all_initial, all_optimized;
   Table report;
   for (const ExperimentSequence& s : seqs) {
@@ -196,11 +201,11 @@ void PerSequence(const TemporalExperimentOptions& o, const std::vector<Experimen
                       ErrorCell(run.initial.All()), ErrorCell(run.optimized.All()),
                       eval::NumberCell(a.mean > 0 ? 100 * (a.mean - b.mean) / a.mean : NAN, 1),
                       eval::NumberCell(run.seconds, 1)});
-    if (o.compare_gamma > 0) {
-      const SequenceRun r2 = RunSequence(s, blobs, alt, {}, 0, 0, {}, o.threads);
+    for (size_t k = 0; k < variants.size(); ++k) {
+      const SequenceRun r2 = RunSequence(s, blobs, variants[k].options, {}, 0, 0, {}, o.threads);
       t.rows.back().push_back(ErrorCell(r2.optimized.All()));
-      after_alt.y.push_back(Summarise(r2.optimized.All()).mean);
-      all_alt.Append(r2.optimized);
+      after_variant[k].y.push_back(Summarise(r2.optimized.All()).mean);
+      all_variant[k].Append(r2.optimized);
     }
     plot.categories.push_back(s.label);
     before.y.push_back(a.mean);
@@ -231,18 +236,62 @@ void PerSequence(const TemporalExperimentOptions& o, const std::vector<Experimen
                                                     std::max(1e-12, Summarise(all_initial.All()).mean)),
                                      1),
                     eval::TextCell("")});
-  if (o.compare_gamma > 0) t.rows.back().push_back(ErrorCell(all_alt.All()));
+  for (const PartErrors& e : all_variant) t.rows.back().push_back(ErrorCell(e.All()));
   t.notes.push_back("Error: mean ± std of the 3D distance to the ground truth over every person, part and frame, "
                     "the fixed first/last frames excluded (§4.3.1). Misdetection: annotated parts with no blob "
                     "within " + Num(o.misdetection_distance_m) + " m (Table 4.1).");
   plot.series = {before, after};
-  if (o.compare_gamma > 0) plot.series.push_back(after_alt);
-  plot.y_max = std::max({Max(before.y), Max(after.y), after_alt.y.empty() ? 0.0 : Max(after_alt.y)}) * 1.15;
+  double y_max = std::max(Max(before.y), Max(after.y));
+  for (const eval::Series& v : after_variant) {
+    plot.series.push_back(v);
+    y_max = std::max(y_max, Max(v.y));
+  }
+  plot.y_max = y_max * 1.15;
   r->tables.push_back(t);
   if (!report.rows.empty()) r->tables.push_back(report);
   const std::string png = o.out + "/fig-4-5-" + det + ".png";
   Status st = eval::WritePlot(png, plot);
   if (!st.ok()) std::fprintf(stderr, "temporal experiments: %s\n", st.message().c_str());
+}
+
+// §4.3.1: "determined using grid search over a complete sequence (S1)":
+// λk = λt, α, β, γ over the configured grid on one sequence; the lowest mean
+// error wins (ties: the first in grid order).
+TrackerOptions GridSearch(const TemporalExperimentOptions& o, const std::vector<ExperimentSequence>& seqs,
+                          const std::string& det, DetectorResults* r, std::string* best_name) {
+  const GridSearchOptions& g = o.grid_search;
+  const ExperimentSequence& s = seqs[g.sequence - 1];
+  Table t;
+  t.id = "grid_" + det;
+  t.title = "Parameter grid search (§4.3.1, " + det + " blobs, " + s.label + "): mean error after optimisation, metres";
+  t.header = {"lambda_k = lambda_t", "alpha", "beta", "gamma", "error", "max"};
+  TrackerOptions best = o.Tracker();
+  double best_err = INFINITY;
+  for (double lambda : g.lambda) {
+    for (double alpha : g.alpha) {
+      for (double beta : g.beta) {
+        for (double gamma : g.gamma) {
+          TrackerOptions tr = o.Tracker();
+          tr.energy.lambda_k = tr.energy.lambda_t = lambda;
+          tr.energy.alpha = alpha;
+          tr.energy.beta = beta;
+          tr.energy.gamma = gamma;
+          const std::vector<double> e = RunSequence(s, s.blobs.at(det), tr, {}, 0, 0, {}, o.threads).optimized.All();
+          const double mean = Summarise(e).mean;
+          t.rows.push_back({eval::NumberCell(lambda, 2), eval::NumberCell(alpha, 2), eval::NumberCell(beta, 1),
+                            eval::NumberCell(gamma, 2), eval::NumberCell(mean, 3), eval::NumberCell(Max(e), 3)});
+          if (mean < best_err) best_err = mean, best = tr;
+        }
+      }
+    }
+  }
+  *best_name = "optimised, tuned on " + s.label + " (lambda " + Num(best.energy.lambda_k) + ", alpha " +
+               Num(best.energy.alpha) + ", beta " + Num(best.energy.beta) + ", gamma " + Num(best.energy.gamma) + ")";
+  t.notes.push_back("Best: " + *best_name + ", mean error " + eval::NumberCell(best_err, 3).text + " m.");
+  std::fprintf(stderr, "temporal experiments: %s grid on %s: %s, %.3f m\n", det.c_str(), s.label.c_str(),
+               best_name->c_str(), best_err);
+  r->tables.push_back(t);
+  return best;
 }
 
 // Fig. 4.4.
@@ -388,7 +437,18 @@ Status RunTemporalExperiments(const TemporalExperimentOptions& o, const StageReg
   extra["detectors"] = o.detectors;
   for (const std::string& det : o.detectors) {
     DetectorResults r;
-    PerSequence(o, seqs, det, &r);
+    std::vector<Variant> variants;
+    if (o.compare_gamma > 0) {
+      Variant v{"optimised, gamma " + Num(o.compare_gamma), o.Tracker()};
+      v.options.energy.gamma = o.compare_gamma;
+      variants.push_back(v);
+    }
+    if (!o.grid_search.lambda.empty()) {
+      Variant v;
+      v.options = GridSearch(o, seqs, det, &r, &v.name);
+      variants.push_back(v);
+    }
+    PerSequence(o, seqs, det, variants, &r);
     RobustError(o, seqs, det, &r);
     NoisyInit(o, seqs, det, &r);
     SamplingSweep(o, seqs, det, &r);

@@ -13,7 +13,9 @@
 //  - Table 4.2: uniform noise on the initial positions of one part / of all
 //    parts, error before and after;
 //  - the TRW-S report of the default run: energy, lower bound and gap per
-//    label iteration.
+//    label iteration;
+//  - the §4.3.1 grid search of the parameters on one sequence, and Fig. 4.5
+//    again with its best setting and with `compare_gamma`.
 // Detector "pose3dps" makes blobs from the pipeline's 3DPS candidates
 // (blobs.h; the pipeline runs, or comes from its cache, once per sequence);
 // "oracle" from the rendered depth and the ground truth (oracle_detector.h,
