@@ -23,3 +23,6 @@ target_link_libraries(orpose_stages PUBLIC orpose_stage_fusion orpose_stage_mv_r
 # `orpose train parts`: learning 3DPS models (stages/train/).
 add_subdirectory(train)
 target_link_libraries(orpose_stages PUBLIC orpose_stage_train)
+# The random-forest prior (§6.2.3): stage `rf_prior`, `orpose train prior`;
+# stages/rf_prior/CMakeLists.txt links it into orpose_stages and orpose_stage_train.
+add_subdirectory(rf_prior)

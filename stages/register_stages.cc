@@ -8,6 +8,7 @@
 #include "stages/sweep/sweep_command.h"
 #include "stages/part_scoring/part_scoring_stage.h"
 #include "stages/pose3dps/pose3dps_stage.h"
+#include "stages/rf_prior/rf_prior_stage.h"
 #include "stages/temporal/experiment_command.h"
 #include "stages/temporal/temporal_stage.h"
 #include "stages/train/train_command.h"
@@ -30,6 +31,9 @@ void RegisterStages(StageRegistry* registry) {
   registry->Register<TemporalStage>(
       "temporal tracking over the whole sequence: blobs, root trajectories, greedy part init, MRF of eq. 4.1 "
       "(kinematic + temporal terms), coarse-to-fine TRW-S (§4.2)");
+  registry->Register<RfPriorStage>(
+      "RF prior: P(valid) of each 3D skeleton candidate from auto-context random forests; flags the "
+      "spurious ones, keeping them in the output (§6.2.3)");
 }
 
 void AddStageCommands(CommandTable* table) {

@@ -2,5 +2,5 @@
 # candidates reader, the merge / side-vote algorithm, the 3D skeletons file
 # (shared with mv_refine), the stage class.
 orpose_library(orpose_stage_fusion
-  SOURCES fusion.cc candidates_reader.cc skeletons_json.cc fusion_stage.cc
+  SOURCES fusion.cc candidates_reader.cc candidates_source.cc skeletons_json.cc fusion_stage.cc
   DEPS orpose_pipeline)

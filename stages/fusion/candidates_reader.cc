@@ -39,7 +39,8 @@ class Reader {
 
 }  // namespace
 
-Status ParseCandidatesJson(const std::string& text, const std::string& path, int view, CandidatesFile* out) {
+Status ParseCandidatesJson(const std::string& text, const std::string& path, int view, CandidatesFile* out,
+                           const CandidatesReadOptions& options, json* doc) {
   json j;
   try {
     j = json::parse(text);
@@ -79,6 +80,11 @@ Status ParseCandidatesJson(const std::string& text, const std::string& path, int
     s.view = view;
     s.camera = f.camera;
     s.candidate = static_cast<int>(i);
+    // rf_prior's output (stages/rf_prior/rf_prior_stage.h): a flagged candidate is left out.
+    if (c.is_object() && c.contains("prior_rejected")) {
+      if (!c["prior_rejected"].is_boolean()) return r.Error(w + ".prior_rejected", "expected true or false");
+      if (c["prior_rejected"].get<bool>() && !options.keep_rejected) continue;
+    }
     const json *score, *level, *scale, *joints;
     ORPOSE_RETURN_IF_ERROR(r.Get(c, "score", w + ".score", &score));
     ORPOSE_RETURN_IF_ERROR(r.Number(*score, w + ".score", &s.score));
@@ -100,16 +106,21 @@ Status ParseCandidatesJson(const std::string& text, const std::string& path, int
       if (jt.contains("name") && (!jt["name"].is_string() || jt["name"].get<std::string>() != kJointNames[order[k]])) {
         return r.Error(wj + ".name", std::string("expected \"") + kJointNames[order[k]] + "\" (joint_names order)");
       }
+      double p[3];
+      if (jt.contains("uv")) {
+        ORPOSE_RETURN_IF_ERROR(r.Vec(jt["uv"], wj + ".uv", 2, p));
+        s.uv[order[k]] = Eigen::Vector2d(p[0], p[1]);
+      }
       const json* room;
       ORPOSE_RETURN_IF_ERROR(r.Get(jt, "room", wj + ".room", &room));
       if (room->is_null()) continue;
-      double p[3];
       ORPOSE_RETURN_IF_ERROR(r.Vec(*room, wj + ".room", 3, p));
       s.room[order[k]] = Eigen::Vector3d(p[0], p[1], p[2]);
     }
     f.skeletons.push_back(std::move(s));
   }
   *out = std::move(f);
+  if (doc) *doc = std::move(j);
   return Status::Ok();
 }
 

@@ -7,10 +7,15 @@
 //        {"name", "uv": [u, v], "room": [x, y, z] | null, ...}]}]}
 // Joints are matched by `joint_names` (MVOR names); unknown names are
 // errors. A joint without a room point (no depth) is missing in 3D.
+// A candidate the RF prior flagged ("prior_rejected": true, written by the
+// stage rf_prior, stages/rf_prior/rf_prior_stage.h) is left out; the others
+// keep their file position in `candidate`.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "io/status.h"
 #include "stages/fusion/fusion.h"
@@ -23,8 +28,17 @@ struct CandidatesFile {
   std::vector<ViewSkeleton> skeletons;  // file order; `view` set by the caller's argument
 };
 
+struct CandidatesReadOptions {
+  // rf_prior's output flags candidates "prior_rejected": true; they are left
+  // out unless this is set (the prior itself reads its input whole).
+  bool keep_rejected = false;
+};
+
 // Errors name the file and the field ("'x.json': field 'candidates[2].score': expected a number").
-Status ParseCandidatesJson(const std::string& text, const std::string& path, int view, CandidatesFile* out);
+// `doc`, when given, gets the parsed document (a stage that writes the file
+// back with additions keeps everything it does not know).
+Status ParseCandidatesJson(const std::string& text, const std::string& path, int view, CandidatesFile* out,
+                           const CandidatesReadOptions& options = {}, nlohmann::json* doc = nullptr);
 Status ReadCandidatesJson(const std::string& path, int view, CandidatesFile* out);
 
 }  // namespace orpose::fusion

@@ -61,6 +61,12 @@ Joints3 MissingJoints() {
   return j;
 }
 
+std::array<Eigen::Vector2d, kNumJoints> MissingPixels() {
+  std::array<Eigen::Vector2d, kNumJoints> p;
+  p.fill(Eigen::Vector2d::Constant(kMissing));
+  return p;
+}
+
 Joints3 MirrorLabels(const Joints3& j) {
   Joints3 out = j;
   for (const auto& [l, r] : kLeftRightPairs) std::swap(out[l], out[r]);

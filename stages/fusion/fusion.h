@@ -41,6 +41,7 @@ namespace orpose::fusion {
 inline constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 using Joints3 = std::array<Eigen::Vector3d, kNumJoints>;  // room frame, metres; NaN = missing
 Joints3 MissingJoints();
+std::array<Eigen::Vector2d, kNumJoints> MissingPixels();  // every pixel NaN
 inline bool Has(const Joints3& j, int joint) { return j[joint].allFinite(); }
 
 // One single-view candidate (a pose3dps "candidates" entry).
@@ -52,6 +53,8 @@ struct ViewSkeleton {
   int level = -1;       // pyramid level it was found on
   double scale = 1;     // level pixels per image pixel
   Joints3 room = MissingJoints();
+  // Image pixels of each joint (the file's "uv"); NaN = not given.
+  std::array<Eigen::Vector2d, kNumJoints> uv = MissingPixels();
 };
 
 // A member of a fused skeleton.

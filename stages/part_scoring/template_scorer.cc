@@ -1,6 +1,7 @@
 #include "stages/part_scoring/template_scorer.h"
 
 #include <Eigen/Core>
+#include <limits>
 #include <map>
 
 #include "stages/pose3dps/model_io.h"
@@ -48,7 +49,7 @@ TemplateScorer::TemplateScorer(const Pose3dpsModel& model) : layout_(Layout(mode
   }
 }
 
-ScoreLevel TemplateScorer::ScoreLevelFast(const FeatureLevel& level) const {
+ScoreLevel TemplateScorer::ScoreLevelFast(const FeatureLevel& level, const std::vector<CellRect>* rects) const {
   using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const int H = level.rows(), W = level.cols(), D = dims_;
   ScoreLevel out;
@@ -56,43 +57,65 @@ ScoreLevel TemplateScorer::ScoreLevelFast(const FeatureLevel& level) const {
   out.cols = W;
   out.scale = level.scale;
   out.maps.resize(layout_.num_maps());
+  const std::vector<CellRect> whole = {{0, H, 0, W}};
+  const std::vector<CellRect>& todo = rects ? *rects : whole;
+  for (const CellRect& b : todo) {
+    ORPOSE_CHECK(0 <= b.row_begin && b.row_begin <= b.row_end && b.row_end <= H);
+    ORPOSE_CHECK(0 <= b.col_begin && b.col_begin <= b.col_end && b.col_end <= W);
+  }
+  std::vector<float> pad;
   for (const Group& g : groups_) {
-    const int Wp = W + g.cols - 1, Hp = H + g.rows - 1, T = static_cast<int>(g.map_index.size());
-    // Zero-padded level plus g.cols spare rows for the last offsets' blocks.
-    std::vector<float> pad((static_cast<size_t>(Hp) * Wp + g.cols) * D, 0.f);
+    const int T = static_cast<int>(g.map_index.size());
     const int top = g.rows / 2, left = g.cols / 2;
-    for (int r = 0; r < H; ++r) {
-      std::copy(level.cell(r, 0), level.cell(r, 0) + static_cast<size_t>(W) * D,
-                pad.data() + (static_cast<size_t>(r + top) * Wp + left) * D);
-    }
-    RowMat acc = RowMat::Zero(static_cast<Eigen::Index>(H) * Wp, T);
-    for (int dr = 0; dr < g.rows; ++dr) {
-      for (int dc = 0; dc < g.cols; ++dc) {
-        const int o = dr * g.cols + dc;
-        Eigen::Map<const RowMat> F(pad.data() + (static_cast<size_t>(dr) * Wp + dc) * D,
-                                   static_cast<Eigen::Index>(H) * Wp, D);
-        Eigen::Map<const RowMat> Wt(g.weights.data() + static_cast<size_t>(o) * D * T, D, T);
-        acc.noalias() += F * Wt;
+    std::vector<cv::Mat> maps(T);
+    for (int t = 0; t < T; ++t)
+      maps[t] = rects ? cv::Mat(H, W, CV_32FC1, cv::Scalar(-std::numeric_limits<float>::infinity()))
+                      : cv::Mat(H, W, CV_32FC1);
+    for (const CellRect& b : todo) {
+      const int h = b.row_end - b.row_begin, w = b.col_end - b.col_begin;
+      if (h == 0 || w == 0) continue;
+      // The rectangle's cells and the template support around them, zero
+      // outside the level, plus g.cols spare cells for the last offsets'
+      // blocks: block cell (y, x) is level cell (row_begin - top + y, col_begin - left + x).
+      const int Wp = w + g.cols - 1, Hp = h + g.rows - 1;
+      pad.assign((static_cast<size_t>(Hp) * Wp + g.cols) * D, 0.f);
+      const int c0 = std::max(0, b.col_begin - left), c1 = std::min(W, b.col_begin - left + Wp);
+      for (int y = 0; y < Hp; ++y) {
+        const int r = b.row_begin - top + y;
+        if (r < 0 || r >= H || c0 >= c1) continue;
+        std::copy(level.cell(r, c0), level.cell(r, c0) + static_cast<size_t>(c1 - c0) * D,
+                  pad.data() + (static_cast<size_t>(y) * Wp + (c0 - (b.col_begin - left))) * D);
+      }
+      RowMat acc = RowMat::Zero(static_cast<Eigen::Index>(h) * Wp, T);
+      for (int dr = 0; dr < g.rows; ++dr) {
+        for (int dc = 0; dc < g.cols; ++dc) {
+          const int o = dr * g.cols + dc;
+          Eigen::Map<const RowMat> F(pad.data() + (static_cast<size_t>(dr) * Wp + dc) * D,
+                                     static_cast<Eigen::Index>(h) * Wp, D);
+          Eigen::Map<const RowMat> Wt(g.weights.data() + static_cast<size_t>(o) * D * T, D, T);
+          acc.noalias() += F * Wt;
+        }
+      }
+      for (int t = 0; t < T; ++t) {
+        for (int y = 0; y < h; ++y) {
+          float* row = maps[t].ptr<float>(b.row_begin + y) + b.col_begin;
+          for (int x = 0; x < w; ++x) row[x] = acc(static_cast<Eigen::Index>(y) * Wp + x, t);
+        }
       }
     }
-    for (int t = 0; t < T; ++t) {
-      cv::Mat m(H, W, CV_32FC1);
-      for (int r = 0; r < H; ++r) {
-        float* row = m.ptr<float>(r);
-        for (int c = 0; c < W; ++c) row[c] = acc(static_cast<Eigen::Index>(r) * Wp + c, t);
-      }
-      out.maps[g.map_index[t]] = m;
-    }
+    for (int t = 0; t < T; ++t) out.maps[g.map_index[t]] = maps[t];
   }
   return out;
 }
 
-ScoreMaps TemplateScorer::Score(const FeaturePyramid& pyramid, int threads) const {
+ScoreMaps TemplateScorer::Score(const FeaturePyramid& pyramid, int threads,
+                                const std::vector<std::vector<CellRect>>* rects) const {
   ORPOSE_CHECK(pyramid.feature_dims == dims_);
+  ORPOSE_CHECK(!rects || rects->size() == pyramid.levels.size());
   ScoreMaps out = layout_;
   out.levels.resize(pyramid.levels.size());
   ParallelFor(static_cast<int>(pyramid.levels.size()), threads, [&](int b, int e) {
-    for (int l = b; l < e; ++l) out.levels[l] = ScoreLevelFast(pyramid.levels[l]);
+    for (int l = b; l < e; ++l) out.levels[l] = ScoreLevelFast(pyramid.levels[l], rects ? &(*rects)[l] : nullptr);
   });
   return out;
 }

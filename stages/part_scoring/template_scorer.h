@@ -24,11 +24,27 @@
 
 namespace orpose {
 
+// The output cells [row_begin, row_end) x [col_begin, col_end) of a level.
+struct CellRect {
+  int row_begin = 0, row_end = 0, col_begin = 0, col_end = 0;
+};
+
 class TemplateScorer {
  public:
   explicit TemplateScorer(const Pose3dpsModel& model);
   // The pyramid must match the model (CheckFeatureContract, model_io.h).
-  ScoreMaps Score(const FeaturePyramid& pyramid, int threads = 1) const;
+  // `rects` (optional, one list per level, disjoint): score only the cells
+  // of those rectangles, each as without the list up to float rounding;
+  // every other cell is -inf, "not evaluated". A rectangle is scored as a
+  // level of its own: the cells it reads (the rectangle grown by the
+  // template support, zero outside the level) copied into a padded block,
+  // then the GEMMs above over that block (Eigen sums a different-sized
+  // block in another order: hence the rounding; the whole level as one
+  // rectangle is exactly the GEMM without the list). For a depth-guided
+  // pyramid, whose features exist only around its eval cells
+  // (stages/train/mining.h).
+  ScoreMaps Score(const FeaturePyramid& pyramid, int threads = 1,
+                  const std::vector<std::vector<CellRect>>* rects = nullptr) const;
 
  private:
   struct Group {  // the templates of one filter size
@@ -36,7 +52,7 @@ class TemplateScorer {
     std::vector<int> map_index;      // ScoreMaps::Index of each template
     std::vector<float> weights;      // [(dr*cols + dc) * D * T + d * T + t]: D x T row-major per offset
   };
-  ScoreLevel ScoreLevelFast(const FeatureLevel& level) const;
+  ScoreLevel ScoreLevelFast(const FeatureLevel& level, const std::vector<CellRect>* rects) const;
 
   ScoreMaps layout_;  // joints, mixtures, cell size, hash (no levels)
   int dims_ = 0;

@@ -10,11 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/runner.h"
-#include "pipeline/session.h"
 #include "stages/eval/plots.h"
 #include "stages/eval/tables.h"
 #include "stages/fusion/candidates_reader.h"
+#include "stages/fusion/candidates_source.h"
 #include "stages/fusion/fusion_stage.h"
 #include "stages/pose3dps/parallel.h"
 
@@ -36,25 +35,13 @@ Status CandidateObservations(const TemporalExperimentOptions& o, const StageRegi
                              const std::string& recording_dir,
                              std::vector<std::vector<SkeletonObservation>>* frames) {
   std::unique_ptr<Session> session;
-  ORPOSE_RETURN_IF_ERROR(Session::Open(o.pipeline, {"recording=" + recording_dir}, registry, &session));
-  const int node = session->graph().Find(o.candidates_stage);
-  if (node < 0) {
-    return Status::Error("'" + o.pipeline + "': field 'stages': no instance named '" + o.candidates_stage +
-                         "' (candidates_stage)");
-  }
-  RunRequest request;
-  request.only_stage = o.candidates_stage;
-  request.threads = o.threads;
-  RunReport report;
-  ORPOSE_RETURN_IF_ERROR(RunPipeline(*session, request, &report));
-  if (!report.ok()) {
-    return Status::Error("'" + o.pipeline + "' over '" + recording_dir + "': some shards failed (see " +
-                         report.run_dir + ")");
-  }
+  std::vector<CandidateShard> shards;
+  ORPOSE_RETURN_IF_ERROR(
+      RunCandidatesStage(o.pipeline, recording_dir, o.candidates_stage, o.threads, registry, &session, &shards));
   frames->assign(session->recording().num_groups(), {});
-  for (int si : report.plan.by_node[node]) {
-    const ShardId& shard = report.plan.shards[si].id;
-    const std::string dir = session->cache().ShardDir(session->type(node), session->key(node), shard.Name());
+  for (const CandidateShard& cs : shards) {
+    const ShardId& shard = cs.shard;
+    const std::string& dir = cs.dir;
     for (int g = shard.begin; g < shard.end; ++g) {
       const std::string path = dir + "/" + FusionFileName(g);  // the same frame_<g>.json naming
       if (!fs::exists(path)) continue;  // a frame pose3dps reported as an error
@@ -168,7 +155,8 @@ struct DetectorResults {
 
 // An extra "optimised" column of Fig. 4.5: a name and its tracker options.
 struct Variant {
-  std::string name;
+  std::string name;        // table column
+  std::string plot_name;   // legend
   TrackerOptions options;
 };
 
@@ -184,11 +172,11 @@ void PerSequence(const TemporalExperimentOptions& o, const std::vector<Experimen
   for (const Variant& v : variants) t.header.push_back(v.name);
   std::vector<PartErrors> all_variant(variants.size());
   eval::BarPlot plot;
-  plot.title = "Fig. 4.5: mean 3D part error per sequence (" + det + " blobs)";
-  plot.y_label = "error (m)";
-  eval::Series before{"initialisation", {}, {}}, after{"optimised (thesis parameters)", {}, {}};
+  plot.title = "Fig. 4.5: error per sequence, " + det + " blobs";
+  plot.y_label = "mean error (cm)";
+  eval::Series before{"initialisation", {}, {}}, after{"optimised, thesis", {}, {}};
   std::vector<eval::Series> after_variant;
-  for (const Variant& v : variants) after_variant.push_back({v.name, {}, {}});
+  for (const Variant& v : variants) after_variant.push_back({v.plot_name, {}, {}});
   PartErrors all_initial, all_optimized;
   Table report;
   for (const ExperimentSequence& s : seqs) {
@@ -204,12 +192,12 @@ void PerSequence(const TemporalExperimentOptions& o, const std::vector<Experimen
     for (size_t k = 0; k < variants.size(); ++k) {
       const SequenceRun r2 = RunSequence(s, blobs, variants[k].options, {}, 0, 0, {}, o.threads);
       t.rows.back().push_back(ErrorCell(r2.optimized.All()));
-      after_variant[k].y.push_back(Summarise(r2.optimized.All()).mean);
+      after_variant[k].y.push_back(100 * Summarise(r2.optimized.All()).mean);
       all_variant[k].Append(r2.optimized);
     }
     plot.categories.push_back(s.label);
-    before.y.push_back(a.mean);
-    after.y.push_back(b.mean);
+    before.y.push_back(100 * a.mean);
+    after.y.push_back(100 * b.mean);
     all_initial.Append(run.initial);
     all_optimized.Append(run.optimized);
     std::fprintf(stderr, "temporal experiments: %s %s: error %.3f -> %.3f m (%.1f s)\n", det.c_str(),
@@ -303,9 +291,9 @@ void SamplingSweep(const TemporalExperimentOptions& o, const std::vector<Experim
   t.title = "Fig. 4.4 (" + det + " blobs, " + s.label + "): error against the initial step size s";
   t.header = {"s (m)", "n", "DS labels", "DS mean", "DS max", "SS labels", "SS mean", "SS max", "DS s", "SS s"};
   eval::LinePlot plot;
-  plot.title = "Fig. 4.4: dense (DS) vs sparse (SS) sampling, " + s.label + " (" + det + " blobs)";
+  plot.title = "Fig. 4.4: dense vs sparse, " + s.label + ", " + det + " blobs";
   plot.x_label = "initial step size s (m)";
-  plot.y_label = "error (m)";
+  plot.y_label = "error (cm)";
   eval::Series ds_mean{"DS mean", {}, {}}, ss_mean{"SS mean", {}, {}}, ds_max{"DS max", {}, {}},
       ss_max{"SS max", {}, {}};
   double y_max = 0;
@@ -328,10 +316,10 @@ void SamplingSweep(const TemporalExperimentOptions& o, const std::vector<Experim
       const double mean = Summarise(e).mean, mx = Max(e);
       row.insert(row.end(), {eval::CountCell(labels), eval::NumberCell(mean, 3), eval::NumberCell(mx, 3)});
       (sparse ? ss_mean : ds_mean).x.push_back(step);
-      (sparse ? ss_mean : ds_mean).y.push_back(mean);
+      (sparse ? ss_mean : ds_mean).y.push_back(100 * mean);
       (sparse ? ss_max : ds_max).x.push_back(step);
-      (sparse ? ss_max : ds_max).y.push_back(mx);
-      y_max = std::max(y_max, mx);
+      (sparse ? ss_max : ds_max).y.push_back(100 * mx);
+      y_max = std::max(y_max, 100 * mx);
       secs[sparse] = run.seconds;
       std::fprintf(stderr, "temporal experiments: %s Fig. 4.4 s=%.2f n=%d %s: mean %.3f max %.3f (%.1f s)\n",
                    det.c_str(), step, n, sparse ? "SS" : "DS", mean, mx, run.seconds);
@@ -348,7 +336,7 @@ void SamplingSweep(const TemporalExperimentOptions& o, const std::vector<Experim
   plot.x_min = 0;
   plot.x_max = *std::max_element(o.sampling_sweep.steps.begin(), o.sampling_sweep.steps.end()) * 1.05;
   plot.y_min = 0;
-  plot.y_max = y_max * 1.1 + 1e-3;
+  plot.y_max = y_max * 1.1 + 0.1;
   Status st = eval::WritePlot(o.out + "/fig-4-4-" + det + ".png", plot);
   if (!st.ok()) std::fprintf(stderr, "temporal experiments: %s\n", st.message().c_str());
 }
@@ -368,17 +356,16 @@ void RobustError(const TemporalExperimentOptions& o, const std::vector<Experimen
   t.title = "Fig. 4.6 (" + det + " blobs, " + s.label + "): per-part error, metres";
   t.header = {"part", "misdetection %", "initialisation", "optimised (ROEF)", "optimised (no ROEF)"};
   eval::BarPlot plot;
-  plot.title = "Fig. 4.6: per-part error, " + s.label + " (" + det + " blobs)";
-  plot.y_label = "mean error (m)";
-  eval::Series si{"initialisation", {}, {}}, sw{"optimised, robust error", {}, {}},
-      so{"optimised, no robust error", {}, {}};
+  plot.title = "Fig. 4.6: per-part error, " + s.label + ", " + det + " blobs";
+  plot.y_label = "mean error (cm)";
+  eval::Series si{"initialisation", {}, {}}, sw{"robust error", {}, {}}, so{"no robust error", {}, {}};
   for (int j = 0; j < kNumJoints; ++j) {
     t.rows.push_back({eval::TextCell(kJointNames[j]), eval::NumberCell(100 * mis.part[j], 1),
                       ErrorCell(a.initial.part[j]), ErrorCell(a.optimized.part[j]), ErrorCell(b.optimized.part[j])});
     plot.categories.push_back(kJointNames[j]);
-    si.y.push_back(Summarise(a.initial.part[j]).mean);
-    sw.y.push_back(Summarise(a.optimized.part[j]).mean);
-    so.y.push_back(Summarise(b.optimized.part[j]).mean);
+    si.y.push_back(100 * Summarise(a.initial.part[j]).mean);
+    sw.y.push_back(100 * Summarise(a.optimized.part[j]).mean);
+    so.y.push_back(100 * Summarise(b.optimized.part[j]).mean);
   }
   t.rows.push_back({eval::TextCell("all"), eval::NumberCell(100 * mis.all, 1), ErrorCell(a.initial.All()),
                     ErrorCell(a.optimized.All()), ErrorCell(b.optimized.All())});
@@ -439,13 +426,14 @@ Status RunTemporalExperiments(const TemporalExperimentOptions& o, const StageReg
     DetectorResults r;
     std::vector<Variant> variants;
     if (o.compare_gamma > 0) {
-      Variant v{"optimised, gamma " + Num(o.compare_gamma), o.Tracker()};
+      Variant v{"optimised, gamma " + Num(o.compare_gamma), "gamma " + Num(o.compare_gamma), o.Tracker()};
       v.options.energy.gamma = o.compare_gamma;
       variants.push_back(v);
     }
     if (!o.grid_search.lambda.empty()) {
       Variant v;
       v.options = GridSearch(o, seqs, det, &r, &v.name);
+      v.plot_name = "tuned on " + seqs[o.grid_search.sequence - 1].label;
       variants.push_back(v);
     }
     PerSequence(o, seqs, det, variants, &r);

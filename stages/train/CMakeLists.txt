@@ -3,6 +3,6 @@
 # schedule, held-out evaluation; `orpose train parts`.
 orpose_library(orpose_stage_train
   SOURCES weight_layout.cc dual_qp.cc train_options.cc training_data.cc mixtures.cc examples.cc mining.cc
-          heldout.cc trainer.cc train_command.cc
+          heldout.cc eval_only.cc trainer.cc train_command.cc
   DEPS orpose_pipeline orpose_stage_features orpose_stage_depth_decode orpose_stage_part_scoring
        orpose_stage_pose3dps orpose_stage_eval)

@@ -49,12 +49,32 @@ Status EvaluateHeldOut(const Pose3dpsModel& model, const TrainPartsOptions& o, c
   infer.detection.threshold = o.evaluation.threshold;
   infer.threads = o.threads;
   std::vector<std::vector<SkeletonCandidate>> found(frames.size());
+  DetectStats sum;
+  double load_s = 0;
   const double t0 = Now();
   double last = t0;
   for (size_t i = 0; i < frames.size(); ++i) {
     LoadedFrame frame;
+    const double tl = Now();
     Status st = LoadFrame(*data, data->frames()[frames[i]], false, &frame);
-    if (st.ok()) st = DetectFrame(model, frame, o.features, infer, &found[i]);
+    load_s += Now() - tl;
+    DetectStats ds;
+    if (st.ok()) st = DetectFrame(model, frame, o.features, infer, &found[i], &ds);
+    sum.features_s += ds.features_s;
+    sum.scoring_s += ds.scoring_s;
+    sum.pose3dps_s += ds.pose3dps_s;
+    sum.features_cpu_s += ds.features_cpu_s;
+    sum.scoring_cpu_s += ds.scoring_cpu_s;
+    sum.pose3dps_cpu_s += ds.pose3dps_cpu_s;
+    sum.levels += ds.levels;
+    sum.levels_computed += ds.levels_computed;
+    sum.feature_cells += ds.feature_cells;
+    sum.feature_cells_computed += ds.feature_cells_computed;
+    sum.score_cells += ds.score_cells;
+    sum.score_cells_scored += ds.score_cells_scored;
+    sum.score_cells_evaluated += ds.score_cells_evaluated;
+    sum.infer.states += ds.infer.states;
+    sum.infer.invalid_states += ds.infer.invalid_states;
     if (!st.ok()) return Status::Error("held-out frame " + std::to_string(data->frames()[frames[i]].image_id) + ": " +
                                        st.message());
     if (Now() - last > 10 || i + 1 == frames.size()) {
@@ -116,6 +136,36 @@ Status EvaluateHeldOut(const Pose3dpsModel& model, const TrainPartsOptions& o, c
   j["ap_voc_normal"] = normal.ap;
   j["ap_voc_difficult"] = difficult.ap;
   j["seconds_per_frame"] = per_frame;
+  // Per frame, means over the frames (DetectStats, mining.h): wall seconds
+  // of each step (load = reading and decoding the frame, not part of
+  // detection) and the cells each step touched, with the fractions of the
+  // full pyramid's.
+  const double n = static_cast<double>(std::max<size_t>(frames.size(), 1));
+  auto frac = [](int64_t a, int64_t b) { return b > 0 ? static_cast<double>(a) / b : 0.0; };
+  j["timing_s_per_frame"] = {{"load", load_s / n},
+                             {"features", sum.features_s / n},
+                             {"scoring", sum.scoring_s / n},
+                             {"pose3dps", sum.pose3dps_s / n},
+                             {"detect", (sum.features_s + sum.scoring_s + sum.pose3dps_s) / n}};
+  // CPU seconds of the process over the same steps: less sensitive than wall
+  // time to other jobs on a shared machine.
+  j["cpu_s_per_frame"] = {{"features", sum.features_cpu_s / n},
+                          {"scoring", sum.scoring_cpu_s / n},
+                          {"pose3dps", sum.pose3dps_cpu_s / n},
+                          {"detect", (sum.features_cpu_s + sum.scoring_cpu_s + sum.pose3dps_cpu_s) / n}};
+  j["cells_per_frame"] = {{"levels", sum.levels / n},
+                          {"levels_computed", sum.levels_computed / n},
+                          {"feature_cells", sum.feature_cells / n},
+                          {"feature_cells_computed", sum.feature_cells_computed / n},
+                          {"score_cells", sum.score_cells / n},
+                          {"score_cells_scored", sum.score_cells_scored / n},
+                          {"score_cells_evaluated", sum.score_cells_evaluated / n},
+                          {"states", sum.infer.states / n},
+                          {"states_without_depth", sum.infer.invalid_states / n},
+                          {"features_fraction", frac(sum.feature_cells_computed, sum.feature_cells)},
+                          {"scored_fraction", frac(sum.score_cells_scored, sum.score_cells)},
+                          {"evaluated_fraction", frac(sum.score_cells_evaluated, sum.score_cells)}};
+  j["threads"] = o.threads;
   j["results"] = results_path;
   std::fprintf(stderr, "train: held-out %zu frames: PCK (thesis) %.1f %%, PCK (MVOR) %.1f %%, AP N %.3f, N+D %.3f\n",
                frames.size(), thesis.mean, mvor.mean, normal.ap, difficult.ap);

@@ -18,7 +18,12 @@ namespace orpose::train {
 
 // `out` gets {"frames", "persons", "pck_thesis": {"mean", "Head", ...,
 // "joints": {...}}, "pck_mvor": {...}, "ap_voc_normal", "ap_voc_difficult",
-// "seconds_per_frame"}.
+// "seconds_per_frame" (wall, loading included), "timing_s_per_frame":
+// {"load", "features", "scoring", "pose3dps", "detect"}, "cells_per_frame":
+// {levels, cells of each step and the fractions of the full pyramid's, see
+// DetectStats in mining.h}, "threads"}. Feature options come from
+// `options.features` (a depth-guided pyramid masks part scoring to its eval
+// cells, mining.h DetectFrame).
 Status EvaluateHeldOut(const Pose3dpsModel& model, const TrainPartsOptions& options, const std::string& results_path,
                        nlohmann::json* out);
 

@@ -79,13 +79,19 @@ bool TrainPartsOptions::Check(std::string* why) const {
     *why = "dataset.root: the dataset folder is required";
     return false;
   }
-  if (features.pyramid != "full") {
-    *why = "features.pyramid: training needs the full pyramid (positives are taken at their person's level)";
-    return false;
-  }
   if (features.filter_cells != model.filter_cells) {
     *why = "features.filter_cells (" + std::to_string(features.filter_cells) + ") must equal model.filter_cells (" +
            std::to_string(model.filter_cells) + "): the padding is made for the templates";
+    return false;
+  }
+  return true;
+}
+
+bool TrainPartsOptions::CheckForTraining(std::string* why) const {
+  if (!Check(why)) return false;
+  if (features.pyramid != "full") {
+    *why = "features.pyramid: training needs the full pyramid (positives are taken at their person's level); "
+           "a depth-guided pyramid is for evaluation (--eval-only)";
     return false;
   }
   return true;

@@ -78,7 +78,8 @@ struct TrainPartsOptions {
   int threads = 1;
   int stop_after_step = 0;  // 0 = train to the end; N = stop after step N (resume later)
   void Describe(OptionsDescriber& d);
-  bool Check(std::string* why) const;
+  bool Check(std::string* why) const;             // what any use of the options needs
+  bool CheckForTraining(std::string* why) const;  // and training: the full pyramid (evaluation may guide it)
 };
 
 // Loads CONFIG (+ overrides "a.b=v") strictly; relative paths (output,

@@ -217,6 +217,8 @@ std::function<void(const QpPass&)> QpProgress(const char* what) {
 
 Status TrainParts(const TrainPartsOptions& o, TrainSummary* summary) {
   const double t_start = Now();
+  std::string why;
+  if (!o.CheckForTraining(&why)) return Status::Error(why);
   fs::create_directories(o.workdir);
   if (!fs::path(o.output).parent_path().empty()) fs::create_directories(fs::path(o.output).parent_path());
   json log;

@@ -1,6 +1,7 @@
 // Part scoring: the GEMM scorer against the direct correlation, mixed
 // template sizes, and the score-map EXR contract (score_maps.h).
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -75,6 +76,43 @@ TEST(PartScoring, GemmEqualsDirectCorrelation) {
           for (int c = 0; c < a.cols; ++c) {
             ASSERT_NEAR(a.at<float>(r, c), b.at<float>(r, c), 1e-4 * (1 + std::fabs(b.at<float>(r, c))))
                 << "level " << l << " map " << m << " at " << r << "," << c;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(PartScoring, RectanglesScoreTheirCellsAsTheWholeLevelAndNothingElse) {
+  const int dims = 13;
+  const Pose3dpsModel model = MixedSizeModel(dims);
+  const FeaturePyramid pyr = RandomPyramid(dims, 4, {{17, 23}, {12, 9}, {5, 7}, {6, 8}});
+  const ScoreMaps whole = TemplateScorer(model).Score(pyr);
+  // At the corners and edges, inside, one cell, a whole row, none; the
+  // whole level as one rectangle.
+  const std::vector<std::vector<CellRect>> rects = {
+      {{0, 2, 0, 5}, {7, 8, 3, 4}, {14, 17, 19, 23}, {9, 12, 0, 23}}, {{3, 9, 2, 7}}, {}, {{0, 6, 0, 8}}};
+  for (int threads : {1, 3}) {
+    const ScoreMaps part = TemplateScorer(model).Score(pyr, threads, &rects);
+    ASSERT_EQ(part.levels.size(), whole.levels.size());
+    for (size_t l = 0; l < whole.levels.size(); ++l) {
+      cv::Mat in(whole.levels[l].rows, whole.levels[l].cols, CV_8U, cv::Scalar(0));
+      for (const CellRect& b : rects[l])
+        in(cv::Range(b.row_begin, b.row_end), cv::Range(b.col_begin, b.col_end)).setTo(1);
+      for (size_t m = 0; m < whole.levels[l].maps.size(); ++m) {
+        const cv::Mat& a = part.levels[l].maps[m];
+        const cv::Mat& b = whole.levels[l].maps[m];
+        ASSERT_EQ(a.size(), b.size());
+        for (int r = 0; r < a.rows; ++r) {
+          for (int c = 0; c < a.cols; ++c) {
+            if (l == 3) {
+              ASSERT_EQ(a.at<float>(r, c), b.at<float>(r, c)) << "the whole level: the same GEMM";
+            } else if (in.at<uint8_t>(r, c)) {
+              ASSERT_NEAR(a.at<float>(r, c), b.at<float>(r, c), 1e-5 * (1 + std::fabs(b.at<float>(r, c))))
+                  << "level " << l << " map " << m << " at " << r << "," << c;
+            } else {
+              ASSERT_EQ(a.at<float>(r, c), -std::numeric_limits<float>::infinity()) << "not evaluated";
+            }
           }
         }
       }
