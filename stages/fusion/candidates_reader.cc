@@ -130,4 +130,22 @@ Status ReadCandidatesJson(const std::string& path, int view, CandidatesFile* out
   return ParseCandidatesJson(text, path, view, out);
 }
 
+Status ReadGroupCandidates(const std::string& path, const RigCalibration& rig, int group,
+                           const std::vector<bool>& seen, CandidatesFile* out, int* view) {
+  ORPOSE_RETURN_IF_ERROR(ReadCandidatesJson(path, -1, out));
+  *view = -1;
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    if (rig.cameras[c].name == out->camera) *view = static_cast<int>(c);
+  }
+  if (*view < 0) return Status::Error("'" + path + "': camera '" + out->camera + "' is not in the calibration");
+  if (out->group != group) {
+    return Status::Error("'" + path + "': group " + std::to_string(out->group) + ", expected " + std::to_string(group));
+  }
+  if (*view < static_cast<int>(seen.size()) && seen[*view]) {
+    return Status::Error("'" + path + "': a second candidates file for " + out->camera);
+  }
+  for (ViewSkeleton& s : out->skeletons) s.view = *view;
+  return Status::Ok();
+}
+
 }  // namespace orpose::fusion

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/calibration.h"
 #include "io/status.h"
 #include "stages/fusion/fusion.h"
 
@@ -40,5 +41,12 @@ struct CandidatesReadOptions {
 Status ParseCandidatesJson(const std::string& text, const std::string& path, int view, CandidatesFile* out,
                            const CandidatesReadOptions& options = {}, nlohmann::json* doc = nullptr);
 Status ReadCandidatesJson(const std::string& path, int view, CandidatesFile* out);
+
+// One view's candidates file of multi-view frame `group`: read, its camera
+// found in `rig` (`*view`, also set on every skeleton), and refused when the
+// camera is not in the calibration, the file says another group, or
+// `seen[*view]` (that camera already gave a file for this group).
+Status ReadGroupCandidates(const std::string& path, const RigCalibration& rig, int group,
+                           const std::vector<bool>& seen, CandidatesFile* out, int* view);
 
 }  // namespace orpose::fusion

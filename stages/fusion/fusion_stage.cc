@@ -103,26 +103,15 @@ ShardSummary FusionStage::Run(StageContext& ctx, const ShardId& shard) {
       const std::string path = (fs::path(dir) / FusionFileName(g)).string();
       if (!fs::exists(path)) continue;
       fusion::CandidatesFile f;
-      Status st = fusion::ReadCandidatesJson(path, -1, &f);
       int view = -1;
-      for (int c = 0; st.ok() && c < rec.num_cameras(); ++c) {
-        if (rig.cameras[c].name == f.camera) view = c;
-      }
-      if (st.ok() && view < 0) st = Status::Error("'" + path + "': camera '" + f.camera + "' is not in the calibration");
-      if (st.ok() && f.group != g) {
-        st = Status::Error("'" + path + "': group " + std::to_string(f.group) + ", expected " + std::to_string(g));
-      }
-      if (st.ok() && seen[view]) st = Status::Error("'" + path + "': a second candidates file for " + f.camera);
+      const Status st = fusion::ReadGroupCandidates(path, rig, g, seen, &f, &view);
       if (!st.ok()) {
         error = st.message();
         break;
       }
       if (std::find(shard.views.begin(), shard.views.end(), view) == shard.views.end()) continue;
       seen[view] = true;
-      for (fusion::ViewSkeleton& v : f.skeletons) {
-        v.view = view;
-        all.push_back(std::move(v));
-      }
+      for (fusion::ViewSkeleton& v : f.skeletons) all.push_back(std::move(v));
     }
     t_read += Since(t0);
     int present = 0;

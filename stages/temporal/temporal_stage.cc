@@ -77,16 +77,8 @@ FrameObservations ReadFrame(const Recording& rec, const ShardId& shard, const st
       continue;
     }
     fusion::CandidatesFile f;
-    Status st = fusion::ReadCandidatesJson(path, -1, &f);
     int view = -1;
-    for (int c = 0; st.ok() && c < rec.num_cameras(); ++c) {
-      if (rig.cameras[c].name == f.camera) view = c;
-    }
-    if (st.ok() && view < 0) st = Status::Error("'" + path + "': camera '" + f.camera + "' is not in the calibration");
-    if (st.ok() && f.group != g) {
-      st = Status::Error("'" + path + "': group " + std::to_string(f.group) + ", expected " + std::to_string(g));
-    }
-    if (st.ok() && seen[view]) st = Status::Error("'" + path + "': a second candidates file for " + f.camera);
+    const Status st = fusion::ReadGroupCandidates(path, rig, g, seen, &f, &view);
     if (!st.ok()) {
       errors->push_back("group " + std::to_string(g) + ": " + st.message());
       continue;
