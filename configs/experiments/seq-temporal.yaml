@@ -25,6 +25,8 @@ stages:
     model: ../../models/sv-ct-ihog-hdd-psi3d4.json
   pose3dps:
     model: ../../models/sv-ct-ihog-hdd-psi3d4.json
+    # Keep weaker candidates too (the SVM margin is -1): the temporal stage
+    # weighs each candidate's joints by a logistic of its score (blobs.h).
     threshold: -1
   # Stage 8 (ch. 4): every person tracked over the whole sequence, first and
   # last poses from the ground truth as §4.2 takes them from annotation
