@@ -2,7 +2,7 @@
 # maps (MISSION.md stage 3). The model and the score-map contract live in
 # stages/pose3dps (the consumer), so this library depends on it.
 orpose_library(orpose_stage_part_scoring
-  SOURCES feature_pyramid.cc feature_adapter.cc template_scorer.cc part_scoring_stage.cc
+  SOURCES feature_pyramid.cc feature_adapter.cc template_scorer.cc eval_mask.cc part_scoring_stage.cc
   DEPS orpose_pipeline orpose_stage_pose3dps orpose_stage_features)
 
 if(ORPOSE_BUILD_BENCHMARKS)

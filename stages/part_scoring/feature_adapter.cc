@@ -1,5 +1,6 @@
 #include "stages/part_scoring/feature_adapter.h"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 
@@ -30,6 +31,14 @@ Status ScoringPyramidFromFeatures(const features::FeaturePyramid& in, FeaturePyr
     for (int r = 0; r < rows; ++r) {
       std::memcpy(dst + static_cast<size_t>(r) * cols * dims, level.Cell(r + skip, skip),
                   sizeof(float) * static_cast<size_t>(cols) * dims);
+    }
+    // The eval mask, border-ring cells taking the flag of the nearest interior cell.
+    if (!level.eval.empty()) {
+      f.eval.assign(static_cast<size_t>(rows) * cols, 0);
+      for (int r = 0; r < rows && g.out_x > 0 && g.out_y > 0; ++r) {
+        const uint8_t* e = level.eval.data() + static_cast<size_t>(g.pad + std::clamp(r - 1, 0, g.out_y - 1)) * g.cols();
+        for (int c = 0; c < cols; ++c) f.eval[static_cast<size_t>(r) * cols + c] = e[g.pad + std::clamp(c - 1, 0, g.out_x - 1)];
+      }
     }
     out->levels.push_back(std::move(f));
   }

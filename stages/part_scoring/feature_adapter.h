@@ -22,6 +22,11 @@
 //
 // Depth-guided pyramids: levels the guide did not compute (computed = false)
 // are left out (their score maps would be the scores of empty padding).
+// Their eval masks (stages/features/pyramid.h, the file's `eval` channel)
+// become FeatureLevel::eval: scoring cell (r, c) is padded cell
+// (r + pad - 1, c + pad - 1), border-ring cells clamped onto the interior
+// (taking the flag of the nearest interior cell). Scored by
+// eval_mask.h's ScoreEvaluated.
 //
 // descriptors are the feature set's names without the truncation channel
 // ("ihog", "hdd"); feature_dims counts it (a model trained on [ihog, hdd]

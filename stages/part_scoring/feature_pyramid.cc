@@ -29,6 +29,9 @@ Status CheckFeaturePyramid(const FeaturePyramid& p, const std::string& source) {
     }
     if (f.rows() <= 0 || f.cols() <= 0) return Status::Error(at + ": empty");
     if (!(f.scale > 0) || !std::isfinite(f.scale)) return Status::Error(at + ": scale must be positive");
+    if (!f.eval.empty() && f.eval.size() != static_cast<size_t>(f.rows()) * f.cols()) {
+      return Status::Error(at + ": the eval mask is not rows x cols");
+    }
   }
   return Status::Ok();
 }

@@ -8,6 +8,7 @@
 // pixel ((c + 0.5) * cell_size / s - 0.5, (r + 0.5) * cell_size / s - 0.5).
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -19,6 +20,9 @@ namespace orpose {
 struct FeatureLevel {
   cv::Mat cells;     // CV_32F, 3 dims {rows, cols, dims}, continuous: cell (r, c) at ptr + (r*cols + c)*dims
   double scale = 1;  // level pixels per image pixel (1 = full resolution)
+  // Depth-guided pyramids (stages/part_scoring/eval_mask.h): rows x cols,
+  // 1 = a part may be placed here (features exist around it); empty = every cell.
+  std::vector<uint8_t> eval;
 
   int rows() const { return cells.dims == 3 ? cells.size[0] : 0; }
   int cols() const { return cells.dims == 3 ? cells.size[1] : 0; }
@@ -39,7 +43,7 @@ struct FeaturePyramid {
 FeatureLevel MakeFeatureLevel(int rows, int cols, int dims, double scale);
 
 // Shapes and types: every level CV_32F, 3-D, continuous, with feature_dims
-// values per cell and a positive scale. `source` names the input in messages.
+// values per cell and a positive scale; an eval mask empty or rows x cols. `source` names the input in messages.
 Status CheckFeaturePyramid(const FeaturePyramid& pyramid, const std::string& source);
 
 }  // namespace orpose

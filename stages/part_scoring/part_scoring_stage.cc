@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "io/recording.h"
+#include "stages/part_scoring/eval_mask.h"
 #include "stages/part_scoring/feature_adapter.h"
 #include "stages/part_scoring/template_scorer.h"
 #include "stages/pose3dps/model_io.h"
@@ -64,7 +65,7 @@ ShardSummary PartScoringStage::Run(StageContext& ctx, const ShardId& shard) {
     st = CheckFeatureContract(model, options_.model, pyr.descriptors, pyr.feature_dims, pyr.cell_size);
     if (!st.ok()) return ShardSummary::Failed(st.message());
     t0 = now();
-    const ScoreMaps maps = scorer.Score(pyr, ctx.threads());
+    const ScoreMaps maps = ScoreEvaluated(scorer, pyr, ctx.threads());
     t_score += secs(t0, now());
     std::map<std::string, std::string> meta = {{"stage", type()},
                                                {"stage_version", std::to_string(version())},

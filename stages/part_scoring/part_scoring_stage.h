@@ -8,8 +8,9 @@
 //
 // Per view-frame: source->Load; the pyramid must match the model
 // (CheckFeatureContract: descriptors, feature_dims, cell_size; a mismatch
-// fails the shard, it is a configuration error); TemplateScorer::Score with
-// ctx.threads(); `<output>/frame_<group %06d>.exr` with metadata stage,
+// fails the shard, it is a configuration error); ScoreEvaluated (eval_mask.h:
+// TemplateScorer::Score, for a depth-guided pyramid only around its eval
+// cells, every other cell -inf) with ctx.threads(); `<output>/frame_<group %06d>.exr` with metadata stage,
 // stage_version, camera, camera_index, group, frame, model_file plus the
 // contract's keys. A frame the source cannot give is an item error.
 #pragma once
@@ -47,7 +48,9 @@ class PartScoringStage : public StageWithOptions<PartScoringOptions> {
   PartScoringStage();  // reads the features stage's EXRs (feature_adapter.h)
   explicit PartScoringStage(std::shared_ptr<FeatureSource> source) : source_(std::move(source)) {}
   const char* type() const override { return "part_scoring"; }
-  int version() const override { return 1; }
+  // 2: depth-guided features are scored only around their eval cells, the
+  // rest -inf (eval_mask.h); full pyramids score exactly as in version 1.
+  int version() const override { return 2; }
   ShardScope scope() const override { return ShardScope::kPerView; }
   std::vector<std::string> default_inputs() const override { return {"features"}; }
   std::vector<std::string> KeyFiles() const override { return {options_.model}; }

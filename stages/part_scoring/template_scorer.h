@@ -42,7 +42,7 @@ class TemplateScorer {
   // block in another order: hence the rounding; the whole level as one
   // rectangle is exactly the GEMM without the list). For a depth-guided
   // pyramid, whose features exist only around its eval cells
-  // (stages/train/mining.h).
+  // (stages/part_scoring/eval_mask.h, ScoreEvaluated).
   ScoreMaps Score(const FeaturePyramid& pyramid, int threads = 1,
                   const std::vector<std::vector<CellRect>>* rects = nullptr) const;
 

@@ -45,7 +45,7 @@ struct DetectStats {
   int64_t feature_cells = 0;           // interior cells of every level: what the full pyramid computes
   int64_t feature_cells_computed = 0;  // interior cells whose features were computed
   int64_t score_cells = 0;             // part scoring cells of every level (histogram cells, border ring included)
-  int64_t score_cells_scored = 0;      // scored: the rectangles part scoring ran on (EvalMasks, mining.cc)
+  int64_t score_cells_scored = 0;      // scored: the rectangles part scoring ran on (EvalRects, stages/part_scoring/eval_mask.h)
   int64_t score_cells_evaluated = 0;   // where a part may be placed (full: every scored cell)
   InferStats infer;
 };
