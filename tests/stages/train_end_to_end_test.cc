@@ -18,30 +18,13 @@
 #include "stages/train/trainer.h"
 #include "stages/train/training_data.h"
 #include "tests/pipeline/fixtures.h"
+#include "tests/stages/train_test_util.h"
 
 namespace orpose::train {
 namespace {
 namespace fs = std::filesystem;
 
-// Two single-camera recordings (day1 to train, day2 held out) of 1-2 staff.
-std::string MakeDataset() {
-  static const std::string root = [] {
-    const std::string dir = testing_stages::FreshDir("train_e2e_data");
-    const std::string cfg = dir + "/synth.yaml";
-    std::ofstream(cfg) << "name: tiny\nseed: 3\nscene: {kind: ct}\n"
-                          "cameras: {layout: ceiling, num_cameras: 1}\n"
-                          "timeline: {groups: 2, duration_s: 300, annotated_frames: 14, negative_frames: 6}\n"
-                          "people: {min_people: 1, max_people: 2, empty_start_s: 30, empty_end_s: 30}\n";
-    synth::SynthOptions o;
-    Status st = synth::LoadSynthConfig(cfg, &o);
-    EXPECT_TRUE(st.ok()) << st.message();
-    synth::GenerateSummary summary;
-    st = synth::GenerateDataset(o, dir + "/data", &summary);
-    EXPECT_TRUE(st.ok()) << st.message();
-    return dir + "/data";
-  }();
-  return root;
-}
+std::string MakeDataset() { return testing_stages::MakeTinyTrainDataset("train_e2e_data"); }
 
 TrainPartsOptions Options(const std::string& out) {
   TrainPartsOptions o;

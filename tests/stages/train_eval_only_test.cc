@@ -15,31 +15,14 @@
 #include "stages/train/eval_only.h"
 #include "stages/train/trainer.h"
 #include "tests/pipeline/fixtures.h"
+#include "tests/stages/train_test_util.h"
 
 namespace orpose::train {
 namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-// Two single-camera recordings (day1 to train, day2 held out) of 1-2 staff.
-std::string MakeDataset() {
-  static const std::string root = [] {
-    const std::string dir = testing_stages::FreshDir("train_eval_only_data");
-    const std::string cfg = dir + "/synth.yaml";
-    std::ofstream(cfg) << "name: tiny\nseed: 3\nscene: {kind: ct}\n"
-                          "cameras: {layout: ceiling, num_cameras: 1}\n"
-                          "timeline: {groups: 2, duration_s: 300, annotated_frames: 14, negative_frames: 6}\n"
-                          "people: {min_people: 1, max_people: 2, empty_start_s: 30, empty_end_s: 30}\n";
-    synth::SynthOptions o;
-    Status st = synth::LoadSynthConfig(cfg, &o);
-    EXPECT_TRUE(st.ok()) << st.message();
-    synth::GenerateSummary summary;
-    st = synth::GenerateDataset(o, dir + "/data", &summary);
-    EXPECT_TRUE(st.ok()) << st.message();
-    return dir + "/data";
-  }();
-  return root;
-}
+std::string MakeDataset() { return testing_stages::MakeTinyTrainDataset("train_eval_only_data"); }
 
 // A small psi3d_4 model on I-HOG + HDD (the default model's kind), short schedule.
 TrainPartsOptions Options(const std::string& out) {
