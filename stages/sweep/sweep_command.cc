@@ -71,12 +71,13 @@ int RunSweepCommand(const SweepFlags& f) {
   }
   const SweepSummary summary = Summarize(cfg, plan, report.done);
   std::printf("\n%s", eval::FormatText({summary.tables[0]}).c_str());
+  if (summary.tables.size() > 2) std::printf("\n%s", eval::FormatText({summary.tables[2]}).c_str());
   st = WriteSummary(cfg, summary);
   if (!st.ok()) {
     std::fprintf(stderr, "error: %s\n", st.message().c_str());
     return kExitFailure;
   }
-  std::printf("wrote %s/summary.{md,csv,json}\n", cfg.workdir.c_str());
+  std::printf("wrote %s/summary.{md,csv,json} (and summary.png for a two-parameter grid)\n", cfg.workdir.c_str());
   std::printf("units: %d ran, %d cached, %d re-read, %d failed, %d blocked, %d interrupted\n",
               report.Count(UnitOutcome::kRan), report.Count(UnitOutcome::kCached), report.Count(UnitOutcome::kReread),
               report.Count(UnitOutcome::kFailed), report.Count(UnitOutcome::kBlocked),

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "stages/sweep/sweep_pivot.h"
+
 namespace orpose::sweep {
 namespace {
 
@@ -119,11 +121,15 @@ SweepSummary Summarize(const SweepConfig& cfg, const SweepPlan& plan, const std:
   s.tables = {agg, per};
   s.extra = {{"sweep", cfg.name}, {"config", cfg.config_file}, {"workdir", cfg.workdir},
              {"fold_type", cfg.folds.type}, {"folds", folds}, {"cells", cells}};
+  for (eval::Table& t : PivotTables(cfg, s)) s.tables.push_back(std::move(t));
   return s;
 }
 
 Status WriteSummary(const SweepConfig& cfg, const SweepSummary& s) {
-  return eval::WriteTables(cfg.workdir + "/summary", s.tables, s.extra);
+  Status st = eval::WriteTables(cfg.workdir + "/summary", s.tables, s.extra);
+  bool plotted = false;
+  if (st.ok()) st = WritePivotPlot(cfg.workdir + "/summary.png", cfg, s, &plotted);
+  return st;
 }
 
 }  // namespace orpose::sweep

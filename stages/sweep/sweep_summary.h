@@ -2,7 +2,9 @@
 // one column per metric with its mean ± std over the folds, and a column of
 // the folds done. The per-fold values are kept: a second table (one column per
 // metric and fold) in summary.csv and summary.json, and under "cells" in
-// summary.json. Written to <workdir>/summary.{md,csv,json} (stages/eval/tables.h).
+// summary.json. A two-parameter grid adds its pivot tables (Table 5.1's
+// layout) and their bar chart, summary.png (sweep_pivot.h). Written to
+// <workdir>/summary.{md,csv,json,png} (stages/eval/tables.h).
 //
 // std is the sample standard deviation (n - 1 in the denominator; n/a for one
 // fold). A fold whose unit is not done, or whose value is undefined (null), is
@@ -29,7 +31,7 @@ MeanStd Aggregate(const std::vector<double>& values);
 
 // `done` is parallel to plan.units (a value for each done cell unit).
 struct SweepSummary {
-  std::vector<eval::Table> tables;  // [0] the aggregate, [1] per fold
+  std::vector<eval::Table> tables;  // [0] the aggregate, [1] per fold, then the pivots (sweep_pivot.h)
   nlohmann::json extra;             // sweep, folds, cells (with per-fold values)
 };
 SweepSummary Summarize(const SweepConfig& cfg, const SweepPlan& plan, const std::vector<std::optional<DoneRecord>>& done);

@@ -99,5 +99,63 @@ metrics:
   EXPECT_NE(md.find("| I-HOG | 70.0 ± 10.0 | 0.600 ± 0.100 | 3/3 |"), std::string::npos) << md;
 }
 
+// A two-parameter grid also comes out as Table 5.1 lays it out: rows the
+// first parameter, columns the second, mean ± std per metric; a row nobody
+// ran is left out, and the first metric is drawn as summary.png.
+TEST(SweepSummary, TwoParameterGridPivotsIntoRowsAndColumns) {
+  const std::string dir = testing_stages::FreshDir("sweep_pivot");
+  SweepConfig cfg;
+  const SweepPlan plan = PlanOf(dir, R"(name: pivot
+workdir: out
+folds: {type: leave_one_group_out, groups: [d1, d2]}
+grid:
+  appearance:
+    - {label: I-HOG, set: {a: 1}}
+    - {label: HDD, set: {a: 2}}
+    - {label: HONV, set: {a: 3}}
+  pairwise:
+    - {label: psi2D, set: {b: 1}}
+    - {label: psi3D4, set: {b: 2}}
+steps: [[version]]
+metrics:
+  - {name: PCK (%), file: m.json, path: p, scale: 100, decimals: 1}
+)", &cfg);
+  ASSERT_EQ(plan.cells.size(), 6u);  // appearance-major: (I-HOG, psi2D), (I-HOG, psi3D4), (HDD, psi2D), ...
+  std::vector<std::optional<DoneRecord>> done(plan.units.size());
+  auto set = [&](int cell, int fold, double p) {
+    DoneRecord r;
+    r.metrics = {{"PCK (%)", p}};
+    done[plan.CellUnit(cell, fold)] = r;
+  };
+  set(0, 0, 0.10), set(0, 1, 0.20);  // I-HOG, psi2D: 15.0 ± 7.1
+  set(1, 0, 0.30);                   // I-HOG, psi3D4: 30.0, one fold
+  set(4, 0, 0.50), set(4, 1, 0.70);  // HONV, psi2D: 60.0 ± 14.1; HDD not run
+  const SweepSummary s = Summarize(cfg, plan, done);
+  ASSERT_EQ(s.tables.size(), 3u);
+  const eval::Table& t = s.tables[2];
+  EXPECT_EQ(t.header, (std::vector<std::string>{"appearance", "psi2D", "psi3D4"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0][0].text, "I-HOG");
+  EXPECT_EQ(t.rows[0][1].text, "15.0 ± 7.1");
+  EXPECT_EQ(t.rows[0][2].text, "30.0 (n=1)");
+  EXPECT_EQ(t.rows[1][0].text, "HONV");
+  EXPECT_EQ(t.rows[1][1].text, "60.0 ± 14.1");
+  EXPECT_EQ(t.rows[1][2].text, "-");
+  ASSERT_TRUE(WriteSummary(cfg, s).ok());
+  std::string png;
+  ASSERT_TRUE(ReadFileToString(cfg.workdir + "/summary.png", &png).ok());
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // One parameter: no pivot, no chart.
+  SweepConfig one;
+  const SweepPlan p1 = PlanOf(testing_stages::FreshDir("sweep_pivot_one"), R"(name: one
+workdir: out
+folds: {type: none}
+grid: {x: [1, 2]}
+steps: [[version]]
+metrics: [{name: m, file: m.json, path: p}]
+)", &one);
+  EXPECT_EQ(Summarize(one, p1, std::vector<std::optional<DoneRecord>>(p1.units.size())).tables.size(), 2u);
+}
+
 }  // namespace
 }  // namespace orpose::sweep
