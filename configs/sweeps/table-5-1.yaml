@@ -5,8 +5,13 @@
 #   orpose synth configs/synth/sv-ct.yaml --out workspace/synth-sv-ct
 #   orpose sweep configs/sweeps/table-5-1.yaml --parallel 1
 #   orpose sweep configs/sweeps/table-5-1.yaml --only I-HOG+HDD   # one row family
-# Each unit trains for ~10-20 min on two cores (configs/train/sv-ct.yaml's
-# schedule); a rerun completes only the missing units.
+# Each unit trains and evaluates in ~3 min on two cores with the shorter
+# schedule of configs/train/sv-ct-sweep.yaml (sv-ct.yaml, the default model's
+# schedule, takes ~15 min). The grid is the thesis's whole table (7 appearance
+# models x 5 pairwise types, 245 units); the four corners first:
+#   orpose sweep configs/sweeps/table-5-1.yaml --only I-HOG --only I-HOG+HDD \
+#       --only psi2D --only psi3D4 ... (see results/table-5-1/README.md)
+# A rerun completes only the missing units.
 name: table-5-1
 workdir: ../../workspace/sweeps/table-5-1
 parallel: 1
@@ -19,13 +24,18 @@ grid:
     - {label: I-HOG+HDD, set: {features.descriptors: [ihog, hdd]}}
     - {label: D-HOG, set: {features.descriptors: [dhog]}}
     - {label: I-HOG+D-HOG, set: {features.descriptors: [ihog, dhog]}}
+    - {label: HONV, set: {features.descriptors: [honv]}}
     - {label: I-HOG+HONV, set: {features.descriptors: [ihog, honv]}}
+    - {label: HDD, set: {features.descriptors: [hdd]}}
   pairwise:
     - {label: psi2D, set: {model.pairwise: psi2d}}
+    - {label: psi3D1, set: {model.pairwise: psi3d_1}}
+    - {label: psi3D2, set: {model.pairwise: psi3d_2}}
+    - {label: psi3D3, set: {model.pairwise: psi3d_3}}
     - {label: psi3D4, set: {model.pairwise: psi3d_4}}
 steps:
   - name: train
-    args: [train, parts, ../train/sv-ct.yaml,
+    args: [train, parts, ../train/sv-ct-sweep.yaml,
            --set, "output={cell_dir}/model.json",
            --set, "workdir={cell_dir}/work",
            --set, "dataset.recordings=[{train_groups}]",
