@@ -10,3 +10,8 @@ if(ORPOSE_BUILD_BENCHMARKS)
   target_link_libraries(orpose_bench_part_scoring PRIVATE orpose_stage_part_scoring)
   target_compile_options(orpose_bench_part_scoring PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
+
+# FFT scorer (fft_scorer.h): FFTW3 single precision (Debian libfftw3-dev).
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+target_sources(orpose_stage_part_scoring PRIVATE fft_scorer.cc)
+target_link_libraries(orpose_stage_part_scoring PRIVATE PkgConfig::FFTW3F)

@@ -36,6 +36,8 @@ void MaskNotEvaluated(const FeaturePyramid& pyramid, ScoreMaps* maps);
 // Score honouring the eval masks: without any mask exactly
 // scorer.Score(pyramid, threads); with masks scored over EvalRects, cells
 // outside the masks -inf. `rects` (optional) gets the rectangles used.
+// With the FFT method the scorer picks, per level, the FFT of the whole
+// level or the rectangles' GEMMs, by cost (TemplateScorer::Score).
 ScoreMaps ScoreEvaluated(const TemplateScorer& scorer, const FeaturePyramid& pyramid, int threads = 1,
                          std::vector<std::vector<CellRect>>* rects = nullptr);
 

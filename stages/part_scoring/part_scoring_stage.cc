@@ -17,6 +17,11 @@ bool PartScoringOptions::Check(std::string* why) const {
     *why = "model: a model file is required";
     return false;
   }
+  ScoringMethod m;
+  if (!ParseScoringMethod(method, &m)) {
+    *why = "method: '" + method + "' is neither fft nor gemm";
+    return false;
+  }
   return true;
 }
 
@@ -34,7 +39,9 @@ ShardSummary PartScoringStage::Run(StageContext& ctx, const ShardId& shard) {
   Pose3dpsModel model;
   Status st = ReadModelJson(options_.model, &model);
   if (!st.ok()) return ShardSummary::Failed(st.message());
-  const TemplateScorer scorer(model);
+  ScoringMethod method = kDefaultScoringMethod;
+  ORPOSE_CHECK(ParseScoringMethod(options_.method, &method));  // Check() accepted it
+  const TemplateScorer scorer(model, method);
   const Recording& rec = ctx.recording();
   const int view = shard.views[0];
   const std::string camera = rec.calibration().cameras.at(view).name;

@@ -3,6 +3,9 @@
 #include <Eigen/Core>
 #include <limits>
 #include <map>
+#include <mutex>
+
+#include "stages/part_scoring/fft_scorer.h"
 
 #include "stages/pose3dps/model_io.h"
 #include "stages/pose3dps/parallel.h"
@@ -21,9 +24,44 @@ ScoreMaps Layout(const Pose3dpsModel& model) {
   return m;
 }
 
+// The template spectra, once per model and plane size: training builds a
+// scorer per detected frame (stages/train/mining.cc), and the spectra take
+// 80 MB and tens of ms (hundreds where fresh pages are expensive) to
+// compute. Keyed by ModelHash (a digest of the whole model, filters
+// included); the last one built is kept alive so that frames scored one
+// after another share it, the others live as long as a scorer holds them.
+std::shared_ptr<const FftCorrelator> CachedCorrelator(const std::string& model_hash, int dims, int plane,
+                                                      const std::vector<FftTemplate>& templates) {
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<const FftCorrelator>> cache;
+  static std::shared_ptr<const FftCorrelator> last;
+  const std::string key = model_hash + "/" + std::to_string(dims) + "/" + std::to_string(plane);
+  std::lock_guard<std::mutex> lock(mutex);
+  for (auto it = cache.begin(); it != cache.end();) it = it->second.expired() ? cache.erase(it) : std::next(it);
+  std::shared_ptr<const FftCorrelator> c = cache[key].lock();
+  if (!c) {
+    c = std::make_shared<const FftCorrelator>(templates, dims, plane);
+    cache[key] = c;
+  }
+  last = c;
+  return c;
+}
+
 }  // namespace
 
-TemplateScorer::TemplateScorer(const Pose3dpsModel& model) : layout_(Layout(model)), dims_(model.feature_dims) {
+const char* ScoringMethodName(ScoringMethod method) { return method == ScoringMethod::kFft ? "fft" : "gemm"; }
+
+bool ParseScoringMethod(const std::string& name, ScoringMethod* method) {
+  if (name == "gemm") *method = ScoringMethod::kGemm;
+  else if (name == "fft") *method = ScoringMethod::kFft;
+  else return false;
+  return true;
+}
+
+TemplateScorer::~TemplateScorer() = default;
+
+TemplateScorer::TemplateScorer(const Pose3dpsModel& model, ScoringMethod method, int fft_plane)
+    : layout_(Layout(model)), dims_(model.feature_dims), method_(method) {
   std::map<std::pair<int, int>, std::vector<std::pair<int, const std::vector<float>*>>> by_size;
   for (int i = 0; i < model.num_parts(); ++i) {
     const PartModel& p = model.parts[i];
@@ -47,6 +85,35 @@ TemplateScorer::TemplateScorer(const Pose3dpsModel& model) : layout_(Layout(mode
     }
     groups_.push_back(std::move(g));
   }
+  if (method_ == ScoringMethod::kFft) {
+    std::vector<FftTemplate> templates;
+    for (int i = 0; i < model.num_parts(); ++i) {
+      const PartModel& p = model.parts[i];
+      for (int k = 0; k < p.num_mixtures(); ++k)
+        templates.push_back({p.filter_rows, p.filter_cols, layout_.Index(i, k), p.mixtures[k].filter.data()});
+    }
+    fft_ = CachedCorrelator(layout_.model_hash, D, fft_plane, templates);
+  }
+}
+
+bool TemplateScorer::ScoresByFft(const FeatureLevel& level, const std::vector<CellRect>* rects) const {
+  if (!fft_) return false;
+  if (!rects) return true;
+  const std::vector<CellRect>& rs = *rects;
+  const bool whole = rs.size() == 1 && rs[0].row_begin == 0 && rs[0].col_begin == 0 && rs[0].row_end == level.rows() &&
+                     rs[0].col_end == level.cols();
+  return whole || fft_->Cost(level.rows(), level.cols()) < GemmCost(rs);
+}
+
+double TemplateScorer::GemmCost(const std::vector<CellRect>& rects) const {
+  double macs = 0;
+  for (const Group& g : groups_) {
+    for (const CellRect& b : rects) {
+      const int h = b.row_end - b.row_begin, w = b.col_end - b.col_begin;
+      if (h > 0 && w > 0) macs += double(h) * (w + g.cols - 1) * g.rows * g.cols * dims_ * g.map_index.size();
+    }
+  }
+  return macs;
 }
 
 ScoreLevel TemplateScorer::ScoreLevelFast(const FeatureLevel& level, const std::vector<CellRect>* rects) const {
@@ -113,10 +180,39 @@ ScoreMaps TemplateScorer::Score(const FeaturePyramid& pyramid, int threads,
   ORPOSE_CHECK(pyramid.feature_dims == dims_);
   ORPOSE_CHECK(!rects || rects->size() == pyramid.levels.size());
   ScoreMaps out = layout_;
-  out.levels.resize(pyramid.levels.size());
-  ParallelFor(static_cast<int>(pyramid.levels.size()), threads, [&](int b, int e) {
-    for (int l = b; l < e; ++l) out.levels[l] = ScoreLevelFast(pyramid.levels[l], rects ? &(*rects)[l] : nullptr);
+  const int L = static_cast<int>(pyramid.levels.size());
+  out.levels.resize(L);
+  std::vector<int> gemm, fft;
+  for (int l = 0; l < L; ++l) (ScoresByFft(pyramid.levels[l], rects ? &(*rects)[l] : nullptr) ? fft : gemm).push_back(l);
+  ParallelFor(static_cast<int>(gemm.size()), threads, [&](int b, int e) {
+    for (int i = b; i < e; ++i) {
+      const int l = gemm[i];
+      out.levels[l] = ScoreLevelFast(pyramid.levels[l], rects ? &(*rects)[l] : nullptr);
+    }
   });
+  if (fft.empty()) return out;
+  for (int l : fft) {
+    ScoreLevel& sl = out.levels[l];
+    const FeatureLevel& level = pyramid.levels[l];
+    sl.rows = level.rows();
+    sl.cols = level.cols();
+    sl.scale = level.scale;
+    sl.maps.resize(layout_.num_maps());
+    for (cv::Mat& m : sl.maps) m.create(sl.rows, sl.cols, CV_32FC1);
+  }
+  fft_->Score(pyramid, fft, threads, &out.levels);
+  if (!rects) return out;
+  // The Score contract with rectangles: only their cells are scored.
+  for (int l : fft) {
+    ScoreLevel& sl = out.levels[l];
+    cv::Mat in(sl.rows, sl.cols, CV_8U, cv::Scalar(0));
+    for (const CellRect& b : (*rects)[l]) {
+      ORPOSE_CHECK(0 <= b.row_begin && b.row_begin <= b.row_end && b.row_end <= sl.rows);
+      ORPOSE_CHECK(0 <= b.col_begin && b.col_begin <= b.col_end && b.col_end <= sl.cols);
+      in(cv::Range(b.row_begin, b.row_end), cv::Range(b.col_begin, b.col_end)).setTo(1);
+    }
+    for (cv::Mat& m : sl.maps) m.setTo(-std::numeric_limits<float>::infinity(), in == 0);
+  }
   return out;
 }
 

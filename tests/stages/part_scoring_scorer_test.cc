@@ -1,5 +1,6 @@
 // Part scoring: the GEMM scorer against the direct correlation, mixed
-// template sizes, and the score-map EXR contract (score_maps.h).
+// template sizes, and the score-map EXR contract (score_maps.h). The FFT
+// scorer against the GEMM one: part_scoring_fft_test.cc.
 #include <cmath>
 #include <limits>
 #include <random>
@@ -63,7 +64,7 @@ TEST(PartScoring, GemmEqualsDirectCorrelation) {
   const FeaturePyramid pyr = RandomPyramid(dims, 1, {{17, 23}, {12, 9}, {5, 7}, {3, 2}});
   const ScoreMaps ref = ScoreNaive(model, pyr);
   for (int threads : {1, 3}) {
-    const ScoreMaps fast = TemplateScorer(model).Score(pyr, threads);
+    const ScoreMaps fast = TemplateScorer(model, ScoringMethod::kGemm).Score(pyr, threads);
     ASSERT_EQ(fast.levels.size(), ref.levels.size());
     EXPECT_EQ(fast.model_hash, ModelHash(model));
     for (size_t l = 0; l < ref.levels.size(); ++l) {
@@ -87,13 +88,13 @@ TEST(PartScoring, RectanglesScoreTheirCellsAsTheWholeLevelAndNothingElse) {
   const int dims = 13;
   const Pose3dpsModel model = MixedSizeModel(dims);
   const FeaturePyramid pyr = RandomPyramid(dims, 4, {{17, 23}, {12, 9}, {5, 7}, {6, 8}});
-  const ScoreMaps whole = TemplateScorer(model).Score(pyr);
+  const ScoreMaps whole = TemplateScorer(model, ScoringMethod::kGemm).Score(pyr);
   // At the corners and edges, inside, one cell, a whole row, none; the
   // whole level as one rectangle.
   const std::vector<std::vector<CellRect>> rects = {
       {{0, 2, 0, 5}, {7, 8, 3, 4}, {14, 17, 19, 23}, {9, 12, 0, 23}}, {{3, 9, 2, 7}}, {}, {{0, 6, 0, 8}}};
   for (int threads : {1, 3}) {
-    const ScoreMaps part = TemplateScorer(model).Score(pyr, threads, &rects);
+    const ScoreMaps part = TemplateScorer(model, ScoringMethod::kGemm).Score(pyr, threads, &rects);
     ASSERT_EQ(part.levels.size(), whole.levels.size());
     for (size_t l = 0; l < whole.levels.size(); ++l) {
       cv::Mat in(whole.levels[l].rows, whole.levels[l].cols, CV_8U, cv::Scalar(0));
