@@ -49,14 +49,10 @@ struct LevelPlan {
 };
 
 // All descriptors of one level, into its feature array.
-void ComputeLevel(const LevelImages& img, const FeatureOptions& o, const FeatureLayout& layout, const Intrinsics& K,
+void ComputeLevel(const LevelPlanes& planes, const FeatureOptions& o, const FeatureLayout& layout, const Intrinsics& K,
                   const LevelPlan& plan, FeatureLevel* level, std::map<std::string, double>* secs) {
   const LevelGeometry& g = level->geometry;
   thread_local std::vector<float> mm_store;
-  const double tu = Now();
-  LevelPlanes planes;
-  UnpackLevel(img, &planes);
-  (*secs)["images"] += Now() - tu;
   for (const DescriptorBlock& b : layout.blocks) {
     if (b.name == "trunc") continue;
     const double t0 = Now();
@@ -131,11 +127,10 @@ Status ComputeFeaturePyramid(const FeatureInput& in, const FeatureOptions& o, in
 
   bool depth_descriptor = false;
   for (const auto& d : o.descriptors) depth_descriptor |= d != "ihog";
-  thread_local std::vector<float> base_store[2];
-  LevelImages base;
-  const double tb = Now();
-  PackFrame(in.bgr, color, o.ihog_channels == "gray", depth_descriptor ? in.depth_m : cv::Mat(), base_store, &base);
-  secs["images"] += Now() - tb;
+  // The frame is never packed whole: each chain's first level reads it
+  // row by row (pyramid.h, ResampleFrame).
+  const FrameSource frame{color ? in.bgr : cv::Mat(), o.ihog_channels == "gray",
+                          depth_descriptor ? in.depth_m : cv::Mat()};
   // Chains: level c and every level an octave coarser (each halves the one
   // before), computed only as far as the last level that needs features.
   const int chains = std::min(L, n);
@@ -162,18 +157,25 @@ Status ComputeFeaturePyramid(const FeatureInput& in, const FeatureOptions& o, in
           if (guided) local["guide"] += Now() - tg;
           if (plan[i].needed) last[c] = i;
         }
-        // Level k of the chain resamples level k - 1 into the other buffer.
+        // Level k of the chain resamples level k - 1 into the other buffer;
+        // the first level (and any level as large as the frame) reads the frame.
         thread_local std::vector<float> store[2][2];
         LevelImages prev, cur;
+        LevelPlanes planes;
+        bool at_frame = true;
         int slot = 0;
         for (int i = c; i <= last[c]; i += L, slot ^= 1) {
           const LevelGeometry& g = geo[i];
           const cv::Size gs(g.width, g.height);
           const double ti = Now();
-          if (gs == size) {
-            cur = base;
+          LevelPlanes* want = plan[i].needed ? &planes : nullptr;
+          if (at_frame && gs == size) {
+            if (want) FramePlanes(frame, want);
+          } else if (at_frame) {
+            ResampleFrame(frame, gs, store[slot], &cur, want);
+            at_frame = false;
           } else {
-            ResampleLevel(i == c ? base : prev, gs, store[slot], &cur);
+            ResampleLevel(prev, gs, store[slot], &cur, want);
           }
           local["images"] += Now() - ti;
           FeatureLevel& lv = out->levels[i];
@@ -185,9 +187,9 @@ Status ComputeFeaturePyramid(const FeatureInput& in, const FeatureOptions& o, in
             // only the rest is zeroed (the array is reused across frames).
             lv.data.resize(static_cast<size_t>(g.rows()) * g.cols() * lv.dims);
             ZeroOutsideSpans(plan[i].spans, &lv);
-            ComputeLevel(cur, o, out->layout, in.K, plan[i], &lv, &local);
+            ComputeLevel(planes, o, out->layout, in.K, plan[i], &lv, &local);
           }
-          std::swap(prev, cur);
+          if (!at_frame) std::swap(prev, cur);
         }
       }
     }

@@ -114,4 +114,10 @@ struct FeatureInput {
 Status ComputeFeaturePyramid(const FeatureInput& input, const FeatureOptions& options, int threads,
                              FeaturePyramid* out, FeatureTimings* timings = nullptr);
 
+// The pyramid as computed before issue #4 (pyramid_reference.cc): full
+// pyramid, one thread, the same inputs checked by the caller. The tests and
+// the benchmark hold ComputeFeaturePyramid to it.
+Status ComputeFeaturePyramidReference(const FeatureInput& input, const FeatureOptions& options,
+                                      FeaturePyramid* out);
+
 }  // namespace orpose::features

@@ -1,6 +1,7 @@
 // orpose_bench_features: milliseconds per 640x480 RGB-D view-frame for depth
 // decode and for each descriptor, full pyramid vs depth-guided, 1 vs N
-// threads, against the naive HOG reference, and the bytes a cached
+// threads, against the naive HOG reference, the default set against its
+// implementation before issue #4 ("pre-#4" row), and the bytes a cached
 // view-frame takes on disk. Prints a table (STYLE.md: a benchmark is a
 // program that prints a table).
 //
@@ -176,6 +177,19 @@ int main(int argc, char** argv) {
         }
         Row("| %-18s | %-12s | %7d | %9.2f | %9.2f | %7.1f | %-52s |", label.c_str(), mode.c_str(), t, ms.wall,
             ms.cpu, 100.0 * ComputedCells(pyr) / InteriorCells(pyr), parts.c_str());
+        // The pre-#4 implementation of the same set on the same frame, in the
+        // same run (pyramid_reference.cc), so the comparison sees the same load.
+        if (mode == "full" && t == 1 && names == std::vector<std::string>{"ihog", "hdd"}) {
+          FeaturePyramid ref;
+          const Ms rms = Best(repeats, [&] { ComputeFeaturePyramidReference({f.bgr, f.depth_m, f.K}, o, &ref); });
+          double worst = 0;
+          for (size_t l = 0; l < ref.levels.size(); ++l)
+            for (size_t i = 0; i < ref.levels[l].data.size(); ++i)
+              worst = std::max(worst, static_cast<double>(std::abs(ref.levels[l].data[i] - pyr.levels[l].data[i])));
+          std::snprintf(buf, sizeof buf, "max |new - ref| %.1e", worst);
+          Row("| %-18s | %-12s | %7d | %9.2f | %9.2f | %7.1f | %-52s |", "ihog+hdd pre-#4", mode.c_str(), t,
+              rms.wall, rms.cpu, 100.0, buf);
+        }
       }
     }
   }

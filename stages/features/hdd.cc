@@ -12,29 +12,44 @@
 namespace orpose::features {
 namespace {
 
-constexpr int kMaxEdges = 9;  // 10 levels x 6 bits fit one uint64 per pixel
+constexpr int kMaxEdges = 9;  // 10 levels x 6 bits fit two uint32 counters per pixel
 constexpr int kDir[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};  // (dx, dy) of the + tap, Fig. 5.3
 
 // Per pixel of one row of a scale image: the response of one kernel, its
 // level (edges padded with +inf to kMaxEdges) and a vote of `weight` added
 // to the pixel's 6-bit counter for that level (nothing when the response is
-// invalid). Counters hold 10 six-bit fields: at most 63 between flushes.
-ORPOSE_HOT_LOOP void VoteRow(const float* __restrict plus, const float* __restrict minus,
-                             const float* __restrict inv_centre, int n, const float* __restrict edges,
-                             uint64_t weight, bool first, uint64_t* __restrict acc) {
+// invalid). Counters hold 5 six-bit fields per uint32, levels 0-4 in `lo`
+// and 5-9 in `hi`: 32-bit lanes (8 per AVX2 register, where one uint64
+// counter per pixel took 4, and a 64-bit multiply that AVX2 emulates in
+// five instructions), at most 63 per field between flushes.
+template <bool kFirst>
+inline void VoteRowT(const float* __restrict plus, const float* __restrict minus,
+                     const float* __restrict inv_centre, int n, const float* __restrict edges, uint32_t weight,
+                     uint32_t* __restrict lo, uint32_t* __restrict hi) {
   for (int x = 0; x < n; ++x) {
     const float r = (plus[x] - minus[x]) * inv_centre[x];
-    int l = 0;
+    int32_t l = 0;
     for (int i = 0; i < kMaxEdges; ++i) l += r >= edges[i];
-    const uint64_t valid = r == r;  // branch-free, so the loop vectorises
-    const uint64_t vote = (weight << (6 * l)) * valid;
-    acc[x] = first ? vote : acc[x] + vote;
+    const bool valid = r == r, upper = l >= 5;  // branch-free, so the loop vectorises
+    const uint32_t vote = weight << (6 * (upper ? l - 5 : l));
+    const uint32_t vl = valid && !upper ? vote : 0u, vh = valid && upper ? vote : 0u;
+    lo[x] = kFirst ? vl : lo[x] + vl;
+    hi[x] = kFirst ? vh : hi[x] + vh;
+  }
+}
+
+ORPOSE_HOT_LOOP void VoteRow(const float* plus, const float* minus, const float* inv_centre, int n,
+                             const float* edges, uint32_t weight, bool first, uint32_t* lo, uint32_t* hi) {
+  if (first) {
+    VoteRowT<true>(plus, minus, inv_centre, n, edges, weight, lo, hi);
+  } else {
+    VoteRowT<false>(plus, minus, inv_centre, n, edges, weight, lo, hi);
   }
 }
 
 struct Buffers {
   std::vector<float> zs, ns, bz, bn;
-  std::vector<uint64_t> acc;
+  std::vector<uint32_t> lo, hi;
 };
 
 // Column sums of `rows` rows of depth (value where it is a depth, i.e.
@@ -53,11 +68,55 @@ ORPOSE_HOT_LOOP void ColumnSums(const float* z, size_t stride, int rows, int n, 
   }
 }
 
+// Sums of s consecutive column sums, left to right: a compile-time s (the
+// default steps' 2 and 3) lets the loop vectorise.
+template <int S>
+inline void BlockSumsT(const float* __restrict zs, const float* __restrict ns, int w, float* __restrict bz,
+                       float* __restrict bn) {
+  for (int x = 0; x < w; ++x) {
+    float z = zs[x * S], n = ns[x * S];
+    for (int j = 1; j < S; ++j) z += zs[x * S + j], n += ns[x * S + j];
+    bz[x] = z;
+    bn[x] = n;
+  }
+}
+
+template <int S>
+ORPOSE_HOT_LOOP void BlockSums(const float* zs, const float* ns, int w, float* bz, float* bn) {
+  BlockSumsT<S>(zs, ns, w, bz, bn);
+}
+
+void BlockSumsN(const float* __restrict zs, const float* __restrict ns, int w, int s, float* __restrict bz,
+                float* __restrict bn) {
+  for (int x = 0; x < w; ++x) {
+    float z = zs[x * s], n = ns[x * s];
+    for (int j = 1; j < s; ++j) z += zs[x * s + j], n += ns[x * s + j];
+    bz[x] = z;
+    bn[x] = n;
+  }
+}
+
+typedef float F32x8 __attribute__((vector_size(32)));
+typedef int32_t I32x8 __attribute__((vector_size(32)));
+
 // Block means and their inverses where at least `half` of a block is valid.
+// Eight at a time with both divisions done for every block, valid or not:
+// GCC would branch around a division that might trap and stay scalar.
 ORPOSE_HOT_LOOP void MeanInverseRow(const float* __restrict z, const float* __restrict n, int w, float half,
                                     float* __restrict mean, float* __restrict inv) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int x = 0; x < w; ++x) {
+  const F32x8 nans = F32x8{} + nan, halves = F32x8{} + half;
+  int x = 0;
+  for (; x + 8 <= w; x += 8) {
+    F32x8 zv, nv;
+    std::memcpy(&zv, z + x, sizeof zv);
+    std::memcpy(&nv, n + x, sizeof nv);
+    const I32x8 ok = nv >= halves;
+    const F32x8 m = ok ? zv / nv : nans, i = ok ? nv / zv : nans;
+    std::memcpy(mean + x, &m, sizeof m);
+    std::memcpy(inv + x, &i, sizeof i);
+  }
+  for (; x < w; ++x) {
     const bool ok = n[x] >= half;
     const float m = z[x] / n[x], i = n[x] / z[x];
     mean[x] = ok ? m : nan;
@@ -65,11 +124,22 @@ ORPOSE_HOT_LOOP void MeanInverseRow(const float* __restrict z, const float* __re
   }
 }
 
-// Scale 1: the depth itself where valid, and 1 / depth (one division).
+// Scale 1: the depth itself where valid, and 1 / depth (one division),
+// vectorised as MeanInverseRow.
 ORPOSE_HOT_LOOP void DepthInverseRow(const float* __restrict z, int w, float* __restrict mean,
                                      float* __restrict inv) {
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
-  for (int x = 0; x < w; ++x) {
+  const F32x8 nans = F32x8{} + nan, infs = F32x8{} + inf, zeros = {}, ones = F32x8{} + 1.0f;
+  int x = 0;
+  for (; x + 8 <= w; x += 8) {
+    F32x8 zv;
+    std::memcpy(&zv, z + x, sizeof zv);
+    const I32x8 ok = (zv > zeros) & (zv < infs);
+    const F32x8 m = ok ? zv : nans, i = ok ? ones / zv : nans;
+    std::memcpy(mean + x, &m, sizeof m);
+    std::memcpy(inv + x, &i, sizeof i);
+  }
+  for (; x < w; ++x) {
     const bool ok = (z[x] > 0.0f) & (z[x] < inf);
     const float i = 1.0f / z[x];
     mean[x] = ok ? z[x] : nan;
@@ -79,32 +149,41 @@ ORPOSE_HOT_LOOP void DepthInverseRow(const float* __restrict z, int w, float* __
 
 // The level counters of one cell row for one kernel and scale: each cell
 // sums `cs` columns of packed counters and unpacks its 6-bit fields (the
-// default ten levels four at a time, with GCC vector types).
-typedef uint64_t U64x4 __attribute__((vector_size(32)));
-typedef int32_t I32x4 __attribute__((vector_size(16)));
-typedef float F32x4 __attribute__((vector_size(16)));
-
-ORPOSE_HOT_LOOP void UnpackCells(const uint64_t* __restrict acc, int cells, int cs, int levels, bool add,
-                                 float* out, size_t cell_stride) {
-  const U64x4 mask = {63, 63, 63, 63};
-  const U64x4 s0 = {0, 6, 12, 18}, s1 = {24, 30, 36, 42}, s2 = {48, 54, 54, 54};
-  for (int c = 0; c < cells; ++c, acc += cs, out += cell_stride) {
-    uint64_t t = 0;
-    for (int x = 0; x < cs; ++x) t += acc[x];
+// default ten levels eight at a time, with GCC vector types).
+// CS > 0: the cell width at compile time (the default steps' 6, 3 and 2
+// scale pixels), so the column sums unroll; CS = 0: `cs` at run time.
+template <int CS>
+inline void UnpackCellsT(const uint32_t* __restrict lo, const uint32_t* __restrict hi, int cells, int cs,
+                         int levels, bool add, float* out, size_t cell_stride) {
+  if (CS > 0) cs = CS;
+  const I32x8 shift = {0, 6, 12, 18, 24, 0, 6, 12};
+  for (int c = 0; c < cells; ++c, lo += cs, hi += cs, out += cell_stride) {
+    uint32_t tl = 0, th = 0;
+    for (int x = 0; x < cs; ++x) tl += lo[x], th += hi[x];
     if (levels == 10 && !add) {
-      const U64x4 v = {t, t, t, t};
-      const F32x4 a = __builtin_convertvector(__builtin_convertvector((v >> s0) & mask, I32x4), F32x4);
-      const F32x4 b = __builtin_convertvector(__builtin_convertvector((v >> s1) & mask, I32x4), F32x4);
-      const F32x4 d = __builtin_convertvector(__builtin_convertvector((v >> s2) & mask, I32x4), F32x4);
-      std::memcpy(out, &a, sizeof a);
-      std::memcpy(out + 4, &b, sizeof b);
-      std::memcpy(out + 8, &d, 2 * sizeof(float));
+      const int32_t a = static_cast<int32_t>(tl), b = static_cast<int32_t>(th);  // 30 bits: positive
+      const I32x8 v = {a, a, a, a, a, b, b, b};
+      const F32x8 f = __builtin_convertvector((v >> shift) & 63, F32x8);
+      std::memcpy(out, &f, sizeof f);
+      out[8] = static_cast<float>((b >> 18) & 63);
+      out[9] = static_cast<float>((b >> 24) & 63);
       continue;
     }
     for (int l = 0; l < levels; ++l) {
-      const float votes = static_cast<float>(static_cast<int>((t >> (6 * l)) & 63));
+      const uint32_t t = l < 5 ? tl >> (6 * l) : th >> (6 * (l - 5));
+      const float votes = static_cast<float>(static_cast<int>(t & 63));
       out[l] = add ? out[l] + votes : votes;
     }
+  }
+}
+
+ORPOSE_HOT_LOOP void UnpackCells(const uint32_t* lo, const uint32_t* hi, int cells, int cs, int levels, bool add,
+                                 float* out, size_t cell_stride) {
+  switch (cs) {
+    case 6: return UnpackCellsT<6>(lo, hi, cells, cs, levels, add, out, cell_stride);
+    case 3: return UnpackCellsT<3>(lo, hi, cells, cs, levels, add, out, cell_stride);
+    case 2: return UnpackCellsT<2>(lo, hi, cells, cs, levels, add, out, cell_stride);
+    default: return UnpackCellsT<0>(lo, hi, cells, cs, levels, add, out, cell_stride);
   }
 }
 
@@ -143,11 +222,12 @@ void BuildScale(const cv::Mat& depth, int s, Buffers* b, ScaleImage* out) {
       continue;
     }
     ColumnSums(depth.ptr<float>(y * s), depth.step1(), s, out->w * s, zs, ns);
-    for (int x = 0; x < out->w; ++x) {
-      float z = zs[x * s], n = ns[x * s];
-      for (int j = 1; j < s; ++j) z += zs[x * s + j], n += ns[x * s + j];
-      bz[x] = z;
-      bn[x] = n;
+    if (s == 2) {
+      BlockSums<2>(zs, ns, out->w, bz, bn);
+    } else if (s == 3) {
+      BlockSums<3>(zs, ns, out->w, bz, bn);
+    } else {
+      BlockSumsN(zs, ns, out->w, s, bz, bn);
     }
     MeanInverseRow(bz, bn, out->w, 0.5f * s * s, out->mean.data() + at, out->inv.data() + at);
   }
@@ -229,20 +309,21 @@ void ComputeHdd(const cv::Mat& depth_m, const LevelGeometry& g, const HddParams&
         // Each scale pixel stands for s^2 pixels, so every scale puts the
         // same mass (cell^2 votes) into a cell; cs rows of cs * s^2 votes
         // per counter field fit 6 bits while cell * s <= 63 (Check).
-        const uint64_t weight = static_cast<uint64_t>(s) * s;
+        const uint32_t weight = static_cast<uint32_t>(s * s);
         const int x0 = (sp.begin + 1) * cs, n = (sp.end - sp.begin) * cs, y0 = (oy + 1) * cs;
         const int dx = kDir[k][0], dy = kDir[k][1];
         const int rows_per_flush = std::min(cs, 63 / (cell * s));  // >= 1 by Check
-        uint64_t* acc = GrowTo(&b.acc, n);
+        uint32_t* lo = GrowTo(&b.lo, n);
+        uint32_t* hi = GrowTo(&b.hi, n);
         const int base = (k * S + u) * L;
         for (int r0 = 0; r0 < cs; r0 += rows_per_flush) {
           for (int r = r0; r < std::min(cs, r0 + rows_per_flush); ++r) {
             const int y = y0 + r;
             VoteRow(im.Row(im.mean, y + dy) + x0 + dx, im.Row(im.mean, y - dy) + x0 - dx, im.Row(im.inv, y) + x0, n,
-                    edges, weight, r == r0, acc);
+                    edges, weight, r == r0, lo, hi);
           }
           // Counts go straight into the output cells, normalised below.
-          UnpackCells(acc, sp.end - sp.begin, cs, L, r0 > 0, out.Cell(oy, sp.begin) + base,
+          UnpackCells(lo, hi, sp.end - sp.begin, cs, L, r0 > 0, out.Cell(oy, sp.begin) + base,
                       static_cast<size_t>(out.dims));
         }
       }

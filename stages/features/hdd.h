@@ -53,6 +53,11 @@ struct HddParams {
 void ComputeHdd(const cv::Mat& depth_m, const LevelGeometry& g, const HddParams& params, const CellSpans& spans,
                 const FeatureTarget& out);
 
+// ComputeHdd as it was before issue #4 (hdd_reference.cc): the reference the
+// tests and the benchmark hold ComputeHdd to, bit for bit.
+void ComputeHddReference(const cv::Mat& depth_m, const LevelGeometry& g, const HddParams& params,
+                         const CellSpans& spans, const FeatureTarget& out);
+
 // L2-Hys in place: v / |v|, clipped at `clip`, renormalised (all-zero stays zero).
 void L2Hys(float* v, int n, float clip);
 

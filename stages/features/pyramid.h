@@ -73,11 +73,35 @@ inline constexpr float kMinValidWeight = 0.5f;
 void PackFrame(const cv::Mat& bgr, bool color, bool gray, const cv::Mat& depth_m, std::vector<float> storage[2],
                LevelImages* out);
 
-// Resamples `from` to `size` into storage[0], storage[1] (not from's).
-void ResampleLevel(const LevelImages& from, cv::Size size, std::vector<float> storage[2], LevelImages* to);
+// Resamples `from` to `size` into storage[0], storage[1] (not from's); with
+// `planes`, also unpacks it (UnpackLevel's planes) row by row as each row is
+// resampled, while it is in cache.
+void ResampleLevel(const LevelImages& from, cv::Size size, std::vector<float> storage[2], LevelImages* to,
+                   LevelPlanes* planes = nullptr);
 
-// Unpacks into this thread's scratch planes (valid until its next call).
+// Unpacks into this thread's scratch planes (valid until this thread's next
+// call of UnpackLevel, ResampleLevel or ResampleFrame with planes, or FramePlanes).
 void UnpackLevel(const LevelImages& images, LevelPlanes* planes);
+
+// The frame a pyramid is built from, as PackFrame takes it (bgr empty: no
+// colour; depth_m empty: no depth).
+struct FrameSource {
+  cv::Mat bgr;
+  bool gray = false;
+  cv::Mat depth_m;
+  cv::Size size() const;
+};
+
+// The first level of a chain straight from the frame: the same values as
+// PackFrame then ResampleLevel (then UnpackLevel), but the frame is packed
+// row by row on demand and never stored, so each level reads the 8-bit
+// colour and the depth (an eighth and a half of the packed bytes) instead
+// of streaming the packed frame again.
+void ResampleFrame(const FrameSource& frame, cv::Size size, std::vector<float> storage[2], LevelImages* to,
+                   LevelPlanes* planes = nullptr);
+
+// Level 0's planes straight from the frame (PackFrame then UnpackLevel).
+void FramePlanes(const FrameSource& frame, LevelPlanes* planes);
 
 struct GuideOptions {
   double person_min_m = 1.4;      // shortest person height to find (metres)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -96,10 +97,39 @@ ORPOSE_HOT_LOOP void Taps8(const float* t, const int* first, const float* w, int
   VectorTaps<V8, 8>(t, first, w, taps, n, o);
 }
 
-ORPOSE_HOT_LOOP void Taps2(const float* t, const int* first, const float* w, int taps, int n, float* o) {
-  VectorTaps<V2, 2>(t, first, w, taps, n, o);
+// C = 2: 4 output pixels per 8-float register (a 2-float vector per pixel
+// leaves three quarters of an AVX register idle), their taps'
+// pixels and weights gathered lane by lane; each lane still computes
+// w[0] x[0] + w[1] x[1] + ... in order, so results equal VectorTaps'.
+template <class V, int C>
+inline void WideTaps(const float* __restrict t, const int* __restrict first, const float* __restrict w, int taps,
+                     int n, float* __restrict o) {
+  constexpr int P = 8 / C;
+  int j = 0;
+  for (; j + P <= n; j += P) {
+    V8 acc = {};
+    for (int k = 0; k < taps; ++k) {
+      float xs[8], ws[8];
+      for (int p = 0; p < P; ++p) {
+        std::memcpy(xs + p * C, t + static_cast<size_t>(first[j + p] + k) * C, C * sizeof(float));
+        for (int c = 0; c < C; ++c) ws[p * C + c] = w[static_cast<size_t>(j + p) * taps + k];
+      }
+      V8 x, wv;
+      std::memcpy(&x, xs, sizeof x);
+      std::memcpy(&wv, ws, sizeof wv);
+      acc = k == 0 ? wv * x : acc + wv * x;
+    }
+    std::memcpy(o + static_cast<size_t>(j) * C, &acc, sizeof acc);
+  }
+  VectorTaps<V, C>(t, first + j, w + static_cast<size_t>(j) * taps, taps, n - j, o + static_cast<size_t>(j) * C);
 }
 
+ORPOSE_HOT_LOOP void Taps2(const float* t, const int* first, const float* w, int taps, int n, float* o) {
+  WideTaps<V2, 2>(t, first, w, taps, n, o);
+}
+
+// (The wide form measured slower for C = 4: GCC assembles the two pixels
+// through the stack.)
 ORPOSE_HOT_LOOP void Taps4(const float* t, const int* first, const float* w, int taps, int n, float* o) {
   VectorTaps<V4, 4>(t, first, w, taps, n, o);
 }
@@ -120,31 +150,44 @@ void TapsScalar(const float* __restrict t, const int* __restrict first, const fl
 }  // namespace
 
 void AreaResize(const cv::Mat& src, cv::Size size, cv::Mat* dst) {
-  const int C = src.channels();
-  ORPOSE_CHECK(src.depth() == CV_32F && (C == 1 || C == 2 || C == 4 || C == 8) && !src.empty() && dst != &src);
-  ORPOSE_CHECK(size.width >= 1 && size.height >= 1 && size.width <= src.cols && size.height <= src.rows);
-  dst->create(size, src.type());  // a no-op when the caller's buffer has the size already
+  ORPOSE_CHECK(src.depth() == CV_32F && !src.empty() && dst != &src);
   if (size == src.size()) {
+    dst->create(size, src.type());
     src.copyTo(*dst);
     return;
   }
-  ORPOSE_CHECK(static_cast<double>(src.cols) / size.width < 63 && static_cast<double>(src.rows) / size.height < 63);
-  const AxisWeights ax = MakeAxis(src.cols, size.width);
-  const AxisWeights ay = MakeAxis(src.rows, size.height);
+  AreaResize([&](int y) { return src.ptr<float>(y); }, src.size(), src.channels(), size, dst);
+}
+
+void AreaResize(const RowSource& row, cv::Size src_size, int C, cv::Size size, cv::Mat* dst, const RowSink& sink) {
+  ORPOSE_CHECK((C == 1 || C == 2 || C == 4 || C == 8) && src_size.width > 0 && src_size.height > 0);
+  ORPOSE_CHECK(size.width >= 1 && size.height >= 1 && size.width <= src_size.width && size.height <= src_size.height);
+  ORPOSE_CHECK(size != src_size);
+  dst->create(size, CV_32FC(C));  // a no-op when the caller's buffer has the size already
+  ORPOSE_CHECK(static_cast<double>(src_size.width) / size.width < 63 &&
+               static_cast<double>(src_size.height) / size.height < 63);
+  const AxisWeights ax = MakeAxis(src_size.width, size.width);
+  const AxisWeights ay = MakeAxis(src_size.height, size.height);
   thread_local std::vector<float> tmp;
-  const int n = src.cols * C;
+  const int n = src_size.width * C;
   float* t = GrowTo(&tmp, n);
   for (int i = 0; i < size.height; ++i) {
     const float* wy = &ay.w[static_cast<size_t>(i) * ay.taps];
     const int f = ay.first[i];
+    // At most three consecutive rows are held at once (RowSource's contract).
     if (ay.taps == 3 && wy[1] != 0.0f && wy[2] != 0.0f) {
-      WeightedRow3(src.ptr<float>(f), src.ptr<float>(f + 1), src.ptr<float>(f + 2), wy[0], wy[1], wy[2], n, t);
+      const float* r0 = row(f);
+      const float* r1 = row(f + 1);
+      const float* r2 = row(f + 2);
+      WeightedRow3(r0, r1, r2, wy[0], wy[1], wy[2], n, t);
     } else if (wy[1] != 0.0f && (ay.taps == 2 || (ay.taps == 3 && wy[2] == 0.0f))) {
-      WeightedRow2(src.ptr<float>(f), src.ptr<float>(f + 1), wy[0], wy[1], n, t);
+      const float* r0 = row(f);
+      const float* r1 = row(f + 1);
+      WeightedRow2(r0, r1, wy[0], wy[1], n, t);
     } else {
-      WeightedRow(src.ptr<float>(f), wy[0], n, true, t);
+      WeightedRow(row(f), wy[0], n, true, t);
       for (int k = 1; k < ay.taps; ++k) {
-        if (wy[k] != 0.0f) WeightedRow(src.ptr<float>(f + k), wy[k], n, false, t);
+        if (wy[k] != 0.0f) WeightedRow(row(f + k), wy[k], n, false, t);
       }
     }
     float* o = dst->ptr<float>(i);
@@ -157,6 +200,7 @@ void AreaResize(const cv::Mat& src, cv::Size size, cv::Mat* dst) {
     } else {
       TapsScalar(t, ax.first.data(), ax.w.data(), ax.taps, C, size.width, o);
     }
+    if (sink) sink(i, o);
   }
 }
 

@@ -11,6 +11,8 @@
 // pixel per load instead of one value per plane.
 #pragma once
 
+#include <functional>
+
 #include <opencv2/core.hpp>
 
 namespace orpose::features {
@@ -23,5 +25,19 @@ namespace orpose::features {
 // every output pixel it touches: carry invalid values as (value x validity,
 // validity) channel pairs instead (pyramid.h).
 void AreaResize(const cv::Mat& src, cv::Size size, cv::Mat* dst);
+
+// Row y of a source image (src_size, `channels` floats per pixel). The
+// resampler holds at most three consecutive rows at once, so a source may
+// produce rows on demand into a ring of four (pyramid.cc packs the frame's
+// rows so, never materialising the packed frame, whose nine first-octave
+// reads would otherwise stream it from memory nine times).
+using RowSource = std::function<const float*(int y)>;
+// Called with each output row as soon as it is written (still in cache).
+using RowSink = std::function<void(int y, const float* row)>;
+
+// AreaResize from a row source to a strictly smaller `size`, the same
+// arithmetic in the same order (results equal AreaResize's bit for bit).
+void AreaResize(const RowSource& src, cv::Size src_size, int channels, cv::Size size, cv::Mat* dst,
+                const RowSink& sink = nullptr);
 
 }  // namespace orpose::features
