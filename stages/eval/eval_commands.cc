@@ -127,6 +127,7 @@ int Run3D(const Flags& f) {
   o.hit_distance = f.hit;
   PriorOptions po;
   po.threshold = f.prior_threshold;
+  po.alpha = f.alpha;  // the labels' PCK factor (§6.2.3 labels by the thesis's PCK, alpha 0.2)
   std::string why;
   if (f.dt.empty() && f.prior.empty()) return Usage("eval 3d needs --dt (3D skeletons) and/or --prior (2D results)");
   if (!o.Check(&why) || !po.Check(&why)) return Usage(why);
@@ -163,6 +164,7 @@ int Run3D(const Flags& f) {
     for (Table& t : PriorTables(r, po)) tables.push_back(t);
     extra["prior"] = f.prior;
     extra["prior_threshold"] = po.threshold;
+    extra["prior_alpha"] = po.alpha;
     bars = PriorPlot(r);
   }
   return have_pr ? Report(f, tables, extra, &pr) : Report(f, tables, extra, &bars);
@@ -195,6 +197,10 @@ std::function<int()> SetupEval(CLI::App* sub, const CliEnv&) {
   d3->add_option("--prior", f3->prior, "2D results carrying 'prior' per skeleton: RF-prior accuracy (§6.3.2)");
   d3->add_option("--hit-distance", f3->hit, "metres; head and neck must both be closer")->capture_default_str();
   d3->add_option("--prior-threshold", f3->prior_threshold, "P(valid) at or above which the prior keeps a skeleton")
+      ->capture_default_str();
+  d3->add_option("--alpha", f3->alpha,
+                 "--prior: PCK factor of the valid/spurious labels (head, neck, shoulders within alpha * max(w, h); "
+                 "the thesis: 0.2)")
       ->capture_default_str();
   d3->callback([mode] { *mode = "3d"; });
   return [fp, fa, f3, mode] {

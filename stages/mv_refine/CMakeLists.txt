@@ -18,3 +18,10 @@ if(ORPOSE_BUILD_BENCHMARKS)
   target_link_libraries(orpose_bench_mv_refine PRIVATE orpose_stage_mv_refine_synth)
   target_compile_options(orpose_bench_mv_refine PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
+
+# `orpose train calibration`: Platt parameters of the part scores and the mean
+# part lengths from annotated recordings (train_calibration.h); linked into
+# `orpose train` by stages/CMakeLists.txt.
+orpose_library(orpose_stage_mv_refine_train
+  SOURCES train_calibration.cc train_calibration_command.cc
+  DEPS orpose_pipeline orpose_stage_mv_refine orpose_stage_fusion)

@@ -49,7 +49,12 @@ std::shared_ptr<CellGridConfidence> ScoreMapConfidence(const std::vector<cv::Mat
       const float* row = m.ptr<float>(r);
       for (int c = 0; c < cols; ++c) {
         const double s = row[c];
-        const double p = std::isnan(s) ? 0.0 : platt.Probability(s);
+        // A cell part scoring did not evaluate (-inf: outside the depth-guided
+        // pyramid's eval mask, stages/part_scoring/eval_mask.h) or outside the
+        // level (NaN) detected nothing: probability 0 whatever the sign of A
+        // (Probability(-inf) would be 1 for a degenerate fit with A > 0).
+        // The DT below then only sees values in [0, 1], so it stays finite.
+        const double p = std::isfinite(s) ? platt.Probability(s) : 0.0;
         double& dst = prob[static_cast<size_t>(r) * cols + c];
         dst = std::max(dst, p);
       }

@@ -15,6 +15,11 @@
 // everywhere map; within half a cell of the grid's border the nearest row /
 // column is used, farther out conf is 0 (nothing detected there).
 //
+// Cells without a finite score (-inf where the depth-guided pyramid did not
+// evaluate, stages/part_scoring/eval_mask.h; NaN) have probability 0 before
+// the DT: nothing was detected there, so only the DT's spread from evaluated
+// neighbours gives them confidence.
+//
 // A later scorer (a network) or a test plugs in another ConfidenceMap; the
 // energy only calls At().
 #pragma once

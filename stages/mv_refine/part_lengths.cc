@@ -1,5 +1,6 @@
 #include "stages/mv_refine/part_lengths.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -35,6 +36,27 @@ Status MeanPartLengths(const std::vector<fusion::Joints3>& poses, PartLengths* o
     p.to_parent[j] = sum / n;
   }
   p.source = "means over " + std::to_string(poses.size()) + " poses";
+  *out = p;
+  return Status::Ok();
+}
+
+Status MedianPartLengths(const std::vector<fusion::Joints3>& poses, PartLengths* out) {
+  PartLengths p;
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (kTreeParent[j] < 0) continue;
+    std::vector<double> l;
+    for (const fusion::Joints3& pose : poses) {
+      if (fusion::Has(pose, j) && fusion::Has(pose, kTreeParent[j])) l.push_back((pose[j] - pose[kTreeParent[j]]).norm());
+    }
+    if (l.empty()) {
+      return Status::Error(std::string("part lengths: no pose has both ") + kJointNames[j] + " and " +
+                           kJointNames[kTreeParent[j]]);
+    }
+    std::sort(l.begin(), l.end());
+    const size_t n = l.size();
+    p.to_parent[j] = n % 2 ? l[n / 2] : 0.5 * (l[n / 2 - 1] + l[n / 2]);
+  }
+  p.source = "medians over " + std::to_string(poses.size()) + " poses";
   *out = p;
   return Status::Ok();
 }

@@ -18,7 +18,8 @@
 // scores. mv_refine maps them through (A, B) fitted on training data before
 // the distance transform.
 //
-// The calibration file (written by training, read by mv_refine):
+// The calibration file (written by `orpose train calibration`,
+// train_calibration.h; read by mv_refine):
 //   {"format": "orpose.platt", "version": 1, "A": -1.3, "B": 2.1,
 //    "joints": {"left_wrist": {"A": ..., "B": ...}, ...},   // optional per-joint overrides
 //    "source": "free text: what it was fitted on"}

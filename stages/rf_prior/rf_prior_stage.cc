@@ -83,7 +83,7 @@ ShardSummary RfPriorStage::Run(StageContext& ctx, const ShardId& shard) {
                                 std::to_string(model.num_layers()) + " auto-context layers");
   }
   note.layer = layer;
-  note.threshold = options_.threshold;
+  note.threshold = options_.EffectiveThreshold(model.threshold);
   note.input_stage = options_.candidates_input;
   ShardSummary s;
   s.timings_s["model"] = Since(t0);
@@ -146,7 +146,7 @@ ShardSummary RfPriorStage::Run(StageContext& ctx, const ShardId& shard) {
   s.timings_s["write"] = t_write;
   s.message = std::to_string(s.items_ok) + " frames, " + std::to_string(s.counts["candidates"]) + " candidates, " +
               std::to_string(s.counts["rejected"]) + " rejected (layer " + std::to_string(layer) + ", P < " +
-              std::to_string(options_.threshold) + "), " + std::to_string(s.item_errors.size()) + " frame errors";
+              std::to_string(note.threshold) + "), " + std::to_string(s.item_errors.size()) + " frame errors";
   return s;
 }
 

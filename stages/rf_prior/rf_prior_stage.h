@@ -8,9 +8,11 @@
 // candidate's P(valid) from every auto-context layer (prior_forest.h) ->
 // `<output>/frame_<group %06d>.json`: the SAME candidates file with
 // "prior", "prior_layers" and "prior_rejected" added to each candidate and a
-// "prior_model" header (prior_candidates.h). Candidates below `threshold`
-// are flagged, not removed: nothing is lost, and fusion (its candidates
-// reader skips "prior_rejected": true) takes this stage as its input with
+// "prior_model" header (prior_candidates.h) recording the threshold in
+// effect. Candidates below `threshold` (by default the model file's own, the
+// one the trainer reported accuracies at) are flagged, not removed: nothing
+// is lost, and fusion (its candidates reader skips "prior_rejected": true)
+// takes this stage as its input with
 //   fusion: { inputs: [rf_prior], candidates_input: rf_prior }
 //
 // A frame whose upstream file is missing (pose3dps reported an error for it)
@@ -32,7 +34,11 @@ namespace orpose {
 
 struct RfPriorOptions {
   std::string model;                          // prior model (prior_model.h); content in the cache key
-  double threshold = 0.5;                     // P(valid) below this: "prior_rejected"
+  // P(valid) below this: "prior_rejected". Negative (the default) = the
+  // model's own `threshold` (prior_model.h: the P(valid) `orpose train
+  // prior` evaluated its accuracies at), so a model trained for another
+  // operating point is applied at it without repeating the number here.
+  double threshold = -1;
   int layer = 0;                              // auto-context layer whose P decides; 0 = the model's last
   std::string candidates_input = "pose3dps";  // the upstream instance with per-view candidates
 
@@ -40,14 +46,17 @@ struct RfPriorOptions {
     d.Field("model", &model, "RF prior model file (OpenCV YAML/JSON, stages/rf_prior/prior_model.h)")
         .Path()
         .NotInKey();
-    d.Field("threshold", &threshold, "candidates whose P(valid) is below this are flagged prior_rejected")
-        .Range(0, 1);
+    d.Field("threshold", &threshold,
+            "candidates whose P(valid) is below this are flagged prior_rejected; negative = the model's threshold")
+        .Range(-1, 1);
     d.Field("layer", &layer, "auto-context layer whose P(valid) decides (1-based); 0 = the model's last").Min(0);
     d.Field("candidates_input", &candidates_input,
             "name of the upstream instance with per-view candidates, when the pipeline's inputs: rename it")
         .NotInKey();
   }
   bool Check(std::string* why) const;
+  // The threshold in effect for `model`: `threshold`, or the model's own when negative.
+  double EffectiveThreshold(double model_threshold) const { return threshold < 0 ? model_threshold : threshold; }
 };
 
 class RfPriorStage : public StageWithOptions<RfPriorOptions> {

@@ -409,12 +409,9 @@ Status TrainPrior(const TrainPriorOptions& o, const StageRegistry& registry, Tra
     ORPOSE_RETURN_IF_ERROR(WriteFileAtomic(r.heldout_results, CocoResultsWithPrior(held, variants[0].held_p)));
     e["plot"] = r.plot;
     e["heldout_results"] = r.heldout_results;
+    // `orpose eval 3d --alpha` labels as these labels did (default 0.2, the thesis's).
     e["check"] = "orpose eval 3d --gt " + o.annotations + " --prior " + r.heldout_results +
-                 " --prior-threshold " + std::to_string(o.threshold);
-    if (o.alpha != eval::PriorOptions().alpha) {
-      e["check_note"] = "orpose eval 3d labels with alpha " + std::to_string(eval::PriorOptions().alpha) +
-                        "; these labels used alpha " + std::to_string(o.alpha) + ", so its accuracies differ";
-    }
+                 " --prior-threshold " + std::to_string(o.threshold) + " --alpha " + std::to_string(o.alpha);
   }
   ORPOSE_RETURN_IF_ERROR(WriteFileAtomic(r.eval_json, e.dump(2) + "\n"));
   for (const Variant& v : variants) {

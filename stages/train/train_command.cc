@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "io/config_node.h"
+#include "stages/mv_refine/train_calibration_command.h"
 #include "stages/rf_prior/train_prior_command.h"
 #include "stages/train/eval_only.h"
 #include "stages/train/trainer.h"
@@ -97,13 +98,21 @@ std::function<int()> SetupTrain(CLI::App* sub, const CliEnv& env) {
   // `train prior`: the RF prior of §6.2.3 (stages/rf_prior/train_prior_command.h).
   std::function<int()> prior_action;
   CLI::App* prior = rfprior::AddTrainPriorSubcommand(sub, env, &prior_action);
-  return [f, prior, prior_action] { return prior->parsed() ? prior_action() : RunParts(*f); };
+  // `train calibration`: mv_refine's Platt parameters and part lengths
+  // (stages/mv_refine/train_calibration_command.h).
+  std::function<int()> calibration_action;
+  CLI::App* calibration = mvrefine::AddTrainCalibrationSubcommand(sub, env, &calibration_action);
+  return [f, prior, prior_action, calibration, calibration_action] {
+    if (calibration->parsed()) return calibration_action();
+    return prior->parsed() ? prior_action() : RunParts(*f);
+  };
 }
 
 }  // namespace
 
 void AddTrainCommands(CommandTable* table) {
-  table->Add({"train", "learn models: `train parts` (3DPS part templates and deformations), `train prior` (the RF prior, §6.2.3)", SetupTrain});
+  table->Add({"train", "learn models: `train parts` (3DPS part templates and deformations), `train prior` (the RF prior, §6.2.3), "
+                "`train calibration` (mv_refine's Platt parameters and part lengths, §6.2.4.2)", SetupTrain});
 }
 
 }  // namespace orpose::train
