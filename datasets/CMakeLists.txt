@@ -15,3 +15,7 @@ if(ORPOSE_BUILD_BENCHMARKS)
   add_executable(synth_benchmark synth_benchmark.cc)
   target_link_libraries(synth_benchmark PRIVATE orpose_datasets)
 endif()
+
+# Staged frames: chosen people at chosen poses in a planned room (staging.h),
+# for controlled experiments (`orpose experiment fig-5-1`).
+target_sources(orpose_datasets PRIVATE staging.cc)

@@ -26,6 +26,10 @@ target_link_libraries(orpose_stages PUBLIC orpose_stage_train)
 # The random-forest prior (§6.2.3): stage `rf_prior`, `orpose train prior`;
 # stages/rf_prior/CMakeLists.txt links it into orpose_stages and orpose_stage_train.
 add_subdirectory(rf_prior)
+# `orpose experiment fig-5-1` (stages/experiments/): Fig. 5.1, psi2D vs
+# psi3D^4 on rendered two-person frames.
+add_subdirectory(experiments)
+target_link_libraries(orpose_stages PUBLIC orpose_experiments)
 # `orpose train calibration` (stages/mv_refine/train_calibration.h) is a
 # subcommand of `orpose train`; its library is in stages/mv_refine/.
 target_link_libraries(orpose_stage_train PUBLIC orpose_stage_mv_refine_train)

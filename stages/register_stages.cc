@@ -2,6 +2,7 @@
 
 #include "stages/depth_decode/depth_decode.h"
 #include "stages/eval/eval_commands.h"
+#include "stages/experiments/fig_5_1_command.h"
 #include "stages/features/features_stage.h"
 #include "stages/fusion/fusion_stage.h"
 #include "stages/mv_refine/mv_refine_stage.h"
@@ -40,7 +41,7 @@ void AddStageCommands(CommandTable* table) {
   eval::AddEvalCommands(table);
   train::AddTrainCommands(table);
   sweep::AddSweepCommands(table);
-  temporal::AddExperimentCommands(table);
+  temporal::AddExperimentCommands(table, {experiments::Fig51Command()});
 }
 
 }  // namespace orpose

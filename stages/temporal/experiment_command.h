@@ -3,10 +3,14 @@
 // error names the file, line and field).
 #pragma once
 
+#include <vector>
+
 #include "pipeline/cli.h"
 
 namespace orpose::temporal {
 
-void AddExperimentCommands(CommandTable* table);
+// `more`: further `orpose experiment` subcommands from other libraries
+// (stages/experiments/), each a subcommand of `experiment` with its own flags.
+void AddExperimentCommands(CommandTable* table, std::vector<CommandSpec> more = {});
 
 }  // namespace orpose::temporal
