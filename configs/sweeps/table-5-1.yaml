@@ -47,3 +47,8 @@ metrics:
   - {name: Wrist, file: model.eval.json, path: pck_thesis.Wrist, decimals: 1}
   - {name: AP N, file: model.eval.json, path: ap_voc_normal, decimals: 3}
   - {name: AP N+D, file: model.eval.json, path: ap_voc_difficult, decimals: 3}
+  # What a unit costs, to plan a sweep: training wall time (data preparation
+  # included, held-out evaluation not) and peak resident memory.
+  - {name: train s, file: model.train.json, path: seconds, decimals: 0}
+  - {name: peak MB, file: model.train.json, path: peak_rss_mb, decimals: 0}
+  - {name: detect s/frame, file: model.eval.json, path: seconds_per_frame, decimals: 2}

@@ -26,7 +26,7 @@ double CpuNow() {
 
 Status Detect(const Pose3dpsModel& model, const LoadedFrame& frame, const features::FeatureOptions& features,
               const InferOptions& options, FeaturePyramid* pyramid, std::vector<SkeletonCandidate>* out,
-              DetectStats* stats = nullptr) {
+              DetectStats* stats = nullptr, ScoringMethod scoring = kDefaultScoringMethod) {
   DetectStats local;
   DetectStats& s = stats ? *stats : local;
   s = DetectStats();
@@ -51,7 +51,7 @@ Status Detect(const Pose3dpsModel& model, const LoadedFrame& frame, const featur
   // scored only around them, every other cell -inf (eval_mask.h).
   std::vector<std::vector<CellRect>> rects;
   s.score_cells_evaluated = EvalRects(*pyramid, &rects);
-  const TemplateScorer scorer(model);
+  const TemplateScorer scorer(model, scoring);
   ScoreMaps maps = ScoreEvaluated(scorer, *pyramid, 1);
   for (const std::vector<CellRect>& level : rects) {
     for (const CellRect& b : level)
@@ -74,9 +74,10 @@ uint64_t Mix(uint64_t h, uint64_t v) {
 }  // namespace
 
 Status DetectFrame(const Pose3dpsModel& model, const LoadedFrame& frame, const features::FeatureOptions& features,
-                   const InferOptions& options, std::vector<SkeletonCandidate>* out, DetectStats* stats) {
+                   const InferOptions& options, std::vector<SkeletonCandidate>* out, DetectStats* stats,
+                   ScoringMethod scoring) {
   FeaturePyramid pyramid;
-  return Detect(model, frame, features, options, &pyramid, out, stats);
+  return Detect(model, frame, features, options, &pyramid, out, stats, scoring);
 }
 
 Status MineFrame(const Pose3dpsModel& model, const WeightLayout& layout, const LoadedFrame& frame,

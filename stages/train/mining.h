@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "stages/part_scoring/template_scorer.h"
 #include "stages/pose3dps/infer_frame.h"
 #include "stages/train/training_data.h"
 #include "stages/train/weight_layout.h"
@@ -63,7 +64,10 @@ struct DetectStats {
 // 0 and out + 1, feature_adapter.h) takes the eval flag of the interior cell
 // next to it, whose dilated support covers every feature its templates read,
 // so that an everywhere-eval guide gives exactly the full pyramid's result.
+// `scoring`: the part scorer's correlation (template_scorer.h; the
+// benchmark compares them, bench_detect.cc).
 Status DetectFrame(const Pose3dpsModel& model, const LoadedFrame& frame, const features::FeatureOptions& features,
-                   const InferOptions& options, std::vector<SkeletonCandidate>* out, DetectStats* stats = nullptr);
+                   const InferOptions& options, std::vector<SkeletonCandidate>* out, DetectStats* stats = nullptr,
+                   ScoringMethod scoring = kDefaultScoringMethod);
 
 }  // namespace orpose::train
