@@ -3,7 +3,7 @@
 # caches it, part scoring can call the library directly (feature_set.h).
 orpose_library(orpose_stage_features
   SOURCES resample.cc pyramid.cc hog.cc hog_reference.cc hdd.cc honv.cc feature_options.cc feature_set.cc feature_io.cc
-          features_stage.cc worker_pool.cc hdd_reference.cc pyramid_reference.cc
+          features_stage.cc worker_pool.cc hdd_reference.cc hog_pre4.cc pyramid_reference.cc
   DEPS orpose_pipeline)
 # sqrt without errno (we never read it) lets the per-pixel loops vectorise;
 # no fused multiply-add keeps every ISA's results identical (hot_loop.h).

@@ -5,7 +5,8 @@
 // view-frame takes on disk. Prints a table (STYLE.md: a benchmark is a
 // program that prints a table).
 //
-//   orpose_bench_features [--repeats N] [--threads N] [--out DIR]
+//   orpose_bench_features [--repeats N] [--threads N] [--out DIR] [--only SET]
+// (--only ihog+hdd: that descriptor set's rows alone, nothing else)
 //
 // Input: the real Kinect v1 frame of datasets/pcl_people (640x480, five
 // people in a corridor), decoded as the depth_decode stage does (7x7 median);
@@ -127,11 +128,12 @@ int main(int argc, char** argv) {
   using namespace orpose;
   using namespace orpose::features;
   int repeats = 5, threads = 2;
-  std::string out_dir = (fs::temp_directory_path() / "orpose_bench_features").string();
+  std::string out_dir = (fs::temp_directory_path() / "orpose_bench_features").string(), only;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--out")) out_dir = argv[i + 1];
+    if (!std::strcmp(argv[i], "--only")) only = argv[i + 1];
   }
   cv::setNumThreads(0);
   Frame f;
@@ -157,6 +159,9 @@ int main(int argc, char** argv) {
       std::string(54, '-').c_str());
   FeaturePyramid pyr;
   for (const auto& names : sets) {
+    std::string label;
+    for (const auto& d : names) label += (label.empty() ? "" : "+") + d;
+    if (!only.empty() && label != only) continue;
     for (const std::string mode : {"full", "depth_guided"}) {
       for (const int t : {1, threads}) {
         FeatureOptions o;
@@ -167,8 +172,7 @@ int main(int argc, char** argv) {
           const Status st = ComputeFeaturePyramid({f.bgr, f.depth_m, f.K}, o, t, &pyr, &tm);
           if (!st.ok()) std::fprintf(stderr, "%s\n", st.message().c_str()), std::exit(1);
         });
-        std::string label, parts;
-        for (const auto& d : names) label += (label.empty() ? "" : "+") + d;
+        std::string parts;
         char buf[64];
         for (const auto& [k, v] : tm.seconds) {
           if (k == "total_wall") continue;
@@ -193,6 +197,8 @@ int main(int argc, char** argv) {
       }
     }
   }
+
+  if (!only.empty()) return 0;
 
   // What the depth-guided pyramid saves depends on the depth range: the
   // default set on a ceiling camera's view (no far background).

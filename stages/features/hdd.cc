@@ -9,6 +9,10 @@
 #include "io/status.h"
 #include "stages/features/hot_loop.h"
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace orpose::features {
 namespace {
 
@@ -45,6 +49,70 @@ ORPOSE_HOT_LOOP void VoteRow(const float* plus, const float* minus, const float*
   } else {
     VoteRowT<false>(plus, minus, inv_centre, n, edges, weight, lo, hi);
   }
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define ORPOSE_HDD_AVX2 1
+// VoteRow in AVX2 intrinsics, for the same counters. The level by one
+// compare with the middle edge e4 and then four with e0..e3 or e5..e8,
+// chosen per lane: the edges do not decrease (Check; the +inf padding
+// last), so r >= e4 implies r >= e0..e3 and r < e4 implies r < e5..e8, and
+// l = 5 [r >= e4] + #{edges of the chosen four <= r} is VoteRowT's count.
+// The vote weight << 6 (l mod 5) (vpsllvd, a shift per lane) then goes to
+// hi or lo by that first compare. Integer counts and the same float
+// compares (>=, false for NaN), so it equals VoteRowT exactly (tested
+// against it, features_reference_test.cc).
+__attribute__((target("avx2"))) void VoteRowAvx2(const float* __restrict plus, const float* __restrict minus,
+                                                 const float* __restrict inv_centre, int n,
+                                                 const float* __restrict edges, uint32_t weight, bool first,
+                                                 uint32_t* __restrict lo, uint32_t* __restrict hi) {
+  static_assert(kMaxEdges == 9, "the split assumes 4 + 1 + 4 edges");
+  __m256 e[kMaxEdges];
+  for (int i = 0; i < kMaxEdges; ++i) e[i] = _mm256_set1_ps(edges[i]);
+  const __m256i w = _mm256_set1_epi32(static_cast<int>(weight)), zero = _mm256_setzero_si256();
+  int x = 0;
+  for (; x + 8 <= n; x += 8) {
+    const __m256 d = _mm256_sub_ps(_mm256_loadu_ps(plus + x), _mm256_loadu_ps(minus + x));
+    const __m256 r = _mm256_mul_ps(d, _mm256_loadu_ps(inv_centre + x));
+    const __m256 upper = _mm256_cmp_ps(r, e[4], _CMP_GE_OQ);
+    __m256i neg = zero;  // -1 per edge <= r among the chosen four
+    for (int i = 0; i < 4; ++i) {
+      const __m256 edge = _mm256_blendv_ps(e[i], e[5 + i], upper);
+      neg = _mm256_add_epi32(neg, _mm256_castps_si256(_mm256_cmp_ps(r, edge, _CMP_GE_OQ)));
+    }
+    const __m256i wv = _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps(r, r, _CMP_EQ_OQ)), w);  // 0 for NaN
+    const __m256i n2 = _mm256_add_epi32(neg, neg), n4 = _mm256_add_epi32(n2, n2);
+    const __m256i sh = _mm256_sub_epi32(_mm256_sub_epi32(zero, n4), n2);  // 6 (l mod 5)
+    const __m256i v = _mm256_sllv_epi32(wv, sh), up = _mm256_castps_si256(upper);
+    __m256i vl = _mm256_andnot_si256(up, v), vh = _mm256_and_si256(up, v);
+    if (!first) {
+      vl = _mm256_add_epi32(vl, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lo + x)));
+      vh = _mm256_add_epi32(vh, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(hi + x)));
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(lo + x), vl);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(hi + x), vh);
+  }
+  if (x < n) {
+    if (first) {
+      VoteRowT<true>(plus + x, minus + x, inv_centre + x, n - x, edges, weight, lo + x, hi + x);
+    } else {
+      VoteRowT<false>(plus + x, minus + x, inv_centre + x, n - x, edges, weight, lo + x, hi + x);
+    }
+  }
+}
+
+bool& UseAvx2() {
+  static bool use = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+  return use;
+}
+#endif
+
+void Vote(const float* plus, const float* minus, const float* inv_centre, int n, const float* edges,
+          uint32_t weight, bool first, uint32_t* lo, uint32_t* hi) {
+#ifdef ORPOSE_HDD_AVX2
+  if (UseAvx2()) return VoteRowAvx2(plus, minus, inv_centre, n, edges, weight, first, lo, hi);
+#endif
+  VoteRow(plus, minus, inv_centre, n, edges, weight, first, lo, hi);
 }
 
 struct Buffers {
@@ -254,6 +322,17 @@ ORPOSE_HOT_LOOP void ScaleClip(float* __restrict v, int n, float scale, float cl
 
 }  // namespace
 
+bool SetHddAvx2(bool enable) {
+#ifdef ORPOSE_HDD_AVX2
+  const bool was = UseAvx2();
+  UseAvx2() = enable && (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+  return was;
+#else
+  (void)enable;
+  return false;
+#endif
+}
+
 void L2Hys(float* v, int n, float clip) {
   const float s = SumSquares(v, n);
   if (!(s > 0)) return;
@@ -319,8 +398,8 @@ void ComputeHdd(const cv::Mat& depth_m, const LevelGeometry& g, const HddParams&
         for (int r0 = 0; r0 < cs; r0 += rows_per_flush) {
           for (int r = r0; r < std::min(cs, r0 + rows_per_flush); ++r) {
             const int y = y0 + r;
-            VoteRow(im.Row(im.mean, y + dy) + x0 + dx, im.Row(im.mean, y - dy) + x0 - dx, im.Row(im.inv, y) + x0, n,
-                    edges, weight, r == r0, lo, hi);
+            Vote(im.Row(im.mean, y + dy) + x0 + dx, im.Row(im.mean, y - dy) + x0 - dx, im.Row(im.inv, y) + x0, n,
+                 edges, weight, r == r0, lo, hi);
           }
           // Counts go straight into the output cells, normalised below.
           UnpackCells(lo, hi, sp.end - sp.begin, cs, L, r0 > 0, out.Cell(oy, sp.begin) + base,

@@ -58,6 +58,12 @@ void ComputeHdd(const cv::Mat& depth_m, const LevelGeometry& g, const HddParams&
 void ComputeHddReference(const cv::Mat& depth_m, const LevelGeometry& g, const HddParams& params,
                          const CellSpans& spans, const FeatureTarget& out);
 
+// Whether ComputeHdd votes with its AVX2 kernel (the default where the CPU
+// has AVX2; false: the baseline loop, whichever clone the CPU runs). For the
+// tests that hold the two to each other; returns the previous setting.
+// Not thread-safe: set it while no HDD is being computed.
+bool SetHddAvx2(bool enable);
+
 // L2-Hys in place: v / |v|, clipped at `clip`, renormalised (all-zero stays zero).
 void L2Hys(float* v, int n, float clip);
 

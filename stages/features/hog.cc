@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "io/status.h"
 #include "stages/features/hot_loop.h"
@@ -60,17 +61,42 @@ ORPOSE_HOT_LOOP void GradientRow1(const float* __restrict up, const float* __res
   }
 }
 
+typedef float F32x4 __attribute__((vector_size(16)));
+typedef float F32x8 __attribute__((vector_size(32)));
+typedef int32_t I32x8 __attribute__((vector_size(32)));
+
 // Orientation bin and magnitude; the same arithmetic as SnapOrientation.
+// FMP's "if (dot > best) {best = dot; o} else if (-dot > best) {best =
+// -dot; o + 9}": either test passing means |dot| > best (>= 0, so dot !=
+// 0), and dot's sign picks o or o + 9, kept as the winning dot and applied
+// once after the loop. Eight pixels at a time in GCC vector types (GCC
+// does not if-convert the three selects of one test by itself).
 ORPOSE_HOT_LOOP void SnapRow(const float* __restrict gdx, const float* __restrict gdy, const float* __restrict gv,
                              int x0, int x1, int32_t* __restrict bin, float* __restrict mag) {
-  for (int x = x0; x < x1; ++x) {
+  int x = x0;
+  for (; x + 8 <= x1; x += 8) {
+    F32x8 dx, dy, best = {}, win = {};
+    I32x8 bo = {};
+    std::memcpy(&dx, gdx + x, sizeof dx);
+    std::memcpy(&dy, gdy + x, sizeof dy);
+#pragma GCC unroll 9
+    for (int o = 0; o < 9; ++o) {
+      const F32x8 dot = kUu[o] * dx + kVv[o] * dy;
+      const F32x8 a = reinterpret_cast<F32x8>(reinterpret_cast<I32x8>(dot) & 0x7fffffff);  // |dot|
+      const I32x8 p = a > best;
+      best = p ? a : best;
+      win = p ? dot : win;
+      bo = p ? o : bo;
+    }
+    const F32x8 zero = {};
+    bo = win < zero ? bo + 9 : bo;
+    std::memcpy(bin + x, &bo, sizeof bo);
+  }
+  for (; x < x1; ++x) {
     const float dx = gdx[x], dy = gdy[x];
     float best = 0.0f;
     int32_t bo = 0;
-#pragma GCC unroll 9
     for (int o = 0; o < 9; ++o) {
-      // FMP's "if (dot > best) ... else if (-dot > best)", branch-free: after
-      // a positive win best = dot > 0 > -dot, so the second test fails.
       const float dot = kUu[o] * dx + kVv[o] * dy, neg = -dot;
       const bool p = dot > best;
       best = p ? dot : best;
@@ -80,8 +106,8 @@ ORPOSE_HOT_LOOP void SnapRow(const float* __restrict gdx, const float* __restric
       bo = q ? o + 9 : bo;
     }
     bin[x] = bo;
-    mag[x] = std::sqrt(gv[x]);
   }
+  for (x = x0; x < x1; ++x) mag[x] = std::sqrt(gv[x]);
 }
 
 // h0 += w0 * row, h1 += w1 * row, row = 0.
@@ -96,21 +122,24 @@ ORPOSE_HOT_LOOP void SpreadRow(float* __restrict row, int n, float w0, float w1,
 
 // FMP's 27 orientation features of one cell from its histogram and the 4
 // block normalisers: element-wise over orientations, so it vectorises.
-// Also the 4 texture features (FMP's sums over o in order, so scalar).
+// Also the 4 texture features (sums over o in FMP's order, the 4 as one vector).
 ORPOSE_HOT_LOOP void CellFeatures(const float* __restrict h, float n1, float n2, float n3, float n4,
                                   float* __restrict dst) {
-  float t[4][18];
   for (int o = 0; o < 18; ++o) {
     const float h1 = std::min(h[o] * n1, kTrunc), h2 = std::min(h[o] * n2, kTrunc);
     const float h3 = std::min(h[o] * n3, kTrunc), h4 = std::min(h[o] * n4, kTrunc);
     dst[o] = 0.5f * (h1 + h2 + h3 + h4);
-    t[0][o] = h1, t[1][o] = h2, t[2][o] = h3, t[3][o] = h4;
   }
-  for (int k = 0; k < 4; ++k) {
-    float sum = 0;
-    for (int o = 0; o < 18; ++o) sum += t[k][o];
-    dst[27 + k] = 0.2357f * sum;
+  // The 4 texture sums side by side in one vector, each lane summing its
+  // truncated values over o in order (FMP's), as the scalar loops did.
+  const F32x4 ns = {n1, n2, n3, n4}, trunc = F32x4{} + kTrunc;
+  F32x4 sum = {};
+  for (int o = 0; o < 18; ++o) {
+    const F32x4 v = h[o] * ns;
+    sum += trunc < v ? trunc : v;  // std::min(v, kTrunc)
   }
+  const F32x4 r = 0.2357f * sum;
+  std::memcpy(dst + 27, &r, sizeof r);
   for (int o = 0; o < 9; ++o) {
     const float s = h[o] + h[o + 9];
     const float h1 = std::min(s * n1, kTrunc), h2 = std::min(s * n2, kTrunc);
@@ -120,9 +149,41 @@ ORPOSE_HOT_LOOP void CellFeatures(const float* __restrict h, float n1, float n2,
 }
 
 struct Buffers {
-  std::vector<float> hist, norm, gdx, gdy, gv, mag, wx0, wx1, row;
-  std::vector<int32_t> bin, ixp1;
+  std::vector<float> hist, norm, gdx, gdy, gv, wx0, wx1, mag[2], row[2];
+  std::vector<int32_t> bin[2], ixp1;
 };
+
+// One image row's votes, ready to scatter: pixels [xa, xb) into the
+// histogram rows iyp + 1 (weight w0) and iyp + 2 (w1).
+struct RowVotes {
+  int xa = 0, xb = 0, iyp = 0;
+  float w0 = 0, w1 = 0;
+};
+
+// The row's votes with their horizontal weights into one row histogram.
+inline void Scatter(const int32_t* __restrict ixp1, const int32_t* __restrict bin, const float* __restrict mag,
+                    const float* __restrict wx0, const float* __restrict wx1, int xa, int xb, float* __restrict row) {
+  for (int x = xa; x < xb; ++x) {
+    const int c = ixp1[x] * 18 + bin[x];
+    row[c] += wx1[x] * mag[x];
+    row[c + 18] += wx0[x] * mag[x];
+  }
+}
+
+// Two rows' scatters over the same pixels, interleaved: each row histogram
+// still sums its votes in pixel order, but the two chains of adds (a run of
+// pixels in one bin waits on each store) overlap.
+inline void Scatter2(const int32_t* __restrict ixp1, const int32_t* __restrict bin0, const float* __restrict mag0,
+                     const int32_t* __restrict bin1, const float* __restrict mag1, const float* __restrict wx0,
+                     const float* __restrict wx1, int xa, int xb, float* __restrict row0, float* __restrict row1) {
+  for (int x = xa; x < xb; ++x) {
+    const int c0 = ixp1[x] * 18 + bin0[x], c1 = ixp1[x] * 18 + bin1[x];
+    row0[c0] += wx1[x] * mag0[x];
+    row1[c1] += wx1[x] * mag1[x];
+    row0[c0 + 18] += wx0[x] * mag0[x];
+    row1[c1 + 18] += wx0[x] * mag1[x];
+  }
+}
 
 }  // namespace
 
@@ -167,9 +228,12 @@ void ComputeHog(const std::vector<cv::Mat>& planes, const LevelGeometry& g, cons
   thread_local Buffers b;
   const int hx = bx + 2;  // histogram padded by one cell per side: no bounds checks
   b.hist.assign(static_cast<size_t>(by + 2) * hx * 18, 0.0f);
-  b.row.assign(static_cast<size_t>(hx) * 18, 0.0f);
-  for (auto* v : {&b.gdx, &b.gdy, &b.gv, &b.mag, &b.wx0, &b.wx1}) GrowTo(v, vis_x);
-  GrowTo(&b.bin, vis_x);
+  for (int k = 0; k < 2; ++k) {
+    b.row[k].assign(static_cast<size_t>(hx) * 18, 0.0f);
+    GrowTo(&b.mag[k], vis_x);
+    GrowTo(&b.bin[k], vis_x);
+  }
+  for (auto* v : {&b.gdx, &b.gdy, &b.gv, &b.wx0, &b.wx1}) GrowTo(v, vis_x);
   GrowTo(&b.ixp1, vis_x);
   for (int x = 0; x < vis_x; ++x) {
     const double xp = (x + 0.5) / cell - 0.5;
@@ -179,7 +243,8 @@ void ComputeHog(const std::vector<cv::Mat>& planes, const LevelGeometry& g, cons
     b.wx1[x] = static_cast<float>(1.0 - (xp - ixp));
   }
 
-  for (int y = 1; y < vis_y - 1; ++y) {
+  // Row y's gradients, bins and magnitudes into slot k; false: no votes needed.
+  auto prepare = [&](int y, int k, RowVotes* rv) {
     const double yp = (y + 0.5) / cell - 0.5;
     const int iyp = static_cast<int>(std::floor(yp));
     CellSpan need{bx, 0};
@@ -188,11 +253,11 @@ void ComputeHog(const std::vector<cv::Mat>& planes, const LevelGeometry& g, cons
       need.begin = std::min(need.begin, hspan[hy].begin);
       need.end = std::max(need.end, hspan[hy].end);
     }
-    if (need.empty()) continue;
+    if (need.empty()) return false;
     // Pixels voting into hist columns [need.begin, need.end): ixp in [begin - 1, end - 1].
     const int xa = std::max<int>(1, std::lower_bound(b.ixp1.begin(), b.ixp1.begin() + vis_x, need.begin) - b.ixp1.begin());
     const int xb = std::min<int>(vis_x - 1, std::lower_bound(b.ixp1.begin(), b.ixp1.begin() + vis_x, need.end + 1) - b.ixp1.begin());
-    if (xa >= xb) continue;
+    if (xa >= xb) return false;
     const int ys = std::min(y, H - 2);
     const int xi = std::min(xb, W - 1);  // [xa, xi): x itself; [xi, xb): clamped to W - 2
     const int xc = std::min(xa, W - 2);  // also compute W - 2 when the tail needs it
@@ -210,21 +275,38 @@ void ComputeHog(const std::vector<cv::Mat>& planes, const LevelGeometry& g, cons
       b.gdy[x] = b.gdy[W - 2];
       b.gv[x] = b.gv[W - 2];
     }
-    SnapRow(b.gdx.data(), b.gdy.data(), b.gv.data(), xa, xb, b.bin.data(), b.mag.data());
+    SnapRow(b.gdx.data(), b.gdy.data(), b.gv.data(), xa, xb, b.bin[k].data(), b.mag[k].data());
+    *rv = {xa, xb, iyp, static_cast<float>(1.0 - (yp - iyp)), static_cast<float>(yp - iyp)};
+    return true;
+  };
+  // The row histogram of slot k to the two histogram rows with the vertical weights.
+  auto spread = [&](int k, const RowVotes& rv) {
+    const int r0 = b.ixp1[rv.xa] * 18, r1 = (b.ixp1[rv.xb - 1] + 2) * 18;
+    float* h0 = b.hist.data() + static_cast<size_t>(rv.iyp + 1) * hx * 18;
+    SpreadRow(b.row[k].data() + r0, r1 - r0, rv.w0, rv.w1, h0 + r0, h0 + static_cast<size_t>(hx) * 18 + r0);
+  };
+  auto scatter = [&](int k, const RowVotes& rv) {
+    Scatter(b.ixp1.data(), b.bin[k].data(), b.mag[k].data(), b.wx0.data(), b.wx1.data(), rv.xa, rv.xb,
+            b.row[k].data());
+  };
 
-    // The bilinear vote is separable: the row's votes with their horizontal
-    // weights into one row histogram (2 scattered adds per pixel, not 4),
-    // which then goes to the two histogram rows with the vertical weights.
-    float* row = b.row.data();
-    for (int x = xa; x < xb; ++x) {
-      const int c = b.ixp1[x] * 18 + b.bin[x];
-      row[c] += b.wx1[x] * b.mag[x];
-      row[c + 18] += b.wx0[x] * b.mag[x];
+  // The bilinear vote is separable: the row's votes with their horizontal
+  // weights into one row histogram (2 scattered adds per pixel, not 4),
+  // which then goes to the two histogram rows with the vertical weights.
+  // Rows in pairs, whose scatters interleave; the histogram still receives
+  // row y's spread before row y + 1's, so every sum keeps its order.
+  for (int y = 1; y < vis_y - 1; y += 2) {
+    RowVotes v0, v1;
+    const bool ok0 = prepare(y, 0, &v0), ok1 = y + 1 < vis_y - 1 && prepare(y + 1, 1, &v1);
+    if (ok0 && ok1 && v0.xa == v1.xa && v0.xb == v1.xb) {
+      Scatter2(b.ixp1.data(), b.bin[0].data(), b.mag[0].data(), b.bin[1].data(), b.mag[1].data(), b.wx0.data(),
+               b.wx1.data(), v0.xa, v0.xb, b.row[0].data(), b.row[1].data());
+    } else {
+      if (ok0) scatter(0, v0);
+      if (ok1) scatter(1, v1);
     }
-    const int r0 = b.ixp1[xa] * 18, r1 = (b.ixp1[xb - 1] + 2) * 18;
-    float* h0 = b.hist.data() + static_cast<size_t>(iyp + 1) * hx * 18;
-    SpreadRow(row + r0, r1 - r0, static_cast<float>(1.0 - (yp - iyp)), static_cast<float>(yp - iyp), h0 + r0,
-              h0 + static_cast<size_t>(hx) * 18 + r0);
+    if (ok0) spread(0, v0);
+    if (ok1) spread(1, v1);
   }
 
   // Block energy per histogram cell (padded coordinates).

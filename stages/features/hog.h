@@ -46,6 +46,11 @@ void ComputeHog(const std::vector<cv::Mat>& planes, const LevelGeometry& g, cons
 // other way); everything after it is double. Output: out_y x out_x x 31.
 std::vector<double> HogReference(const std::vector<cv::Mat>& planes, const LevelGeometry& g);
 
+// ComputeHog as it was before issue #4's second round (hog_pre4.cc): the
+// reference the tests and the benchmark hold ComputeHog to, bit for bit.
+void ComputeHogReference(const std::vector<cv::Mat>& planes, const LevelGeometry& g, const CellSpans& spans,
+                         const FeatureTarget& out);
+
 // FMP's orientation snapping (shared so both implementations agree).
 int SnapOrientation(float dx, float dy);
 

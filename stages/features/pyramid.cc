@@ -258,12 +258,12 @@ void ResampleFrame(const FrameSource& f, cv::Size size, std::vector<float> stora
   if (!f.bgr.empty()) {
     PackedRows rows(f.bgr, false, f.gray, &ring[0]);
     AreaResize(std::ref(rows), f.bgr.size(), cc, size, &to->color,
-               planes ? ColorSink(planes, size.width) : nullptr);
+               planes ? ColorSink(planes, size.width) : nullptr, true);
   }
   if (!f.depth_m.empty()) {
     PackedRows rows(f.depth_m, true, false, &ring[1]);
     AreaResize(std::ref(rows), f.depth_m.size(), 2, size, &to->depth,
-               planes ? DepthSink(planes, size.width) : nullptr);
+               planes ? DepthSink(planes, size.width) : nullptr, true);
   }
 }
 
@@ -273,8 +273,8 @@ void ResampleLevel(const LevelImages& from, cv::Size size, std::vector<float> st
   to->depth = from.depth.empty() ? cv::Mat() : ScratchImage(&storage[1], size, 2);
   const bool same = size == (from.color.empty() ? from.depth.size() : from.color.size());
   if (!planes || same) {
-    if (!from.color.empty()) AreaResize(from.color, size, &to->color);
-    if (!from.depth.empty()) AreaResize(from.depth, size, &to->depth);
+    if (!from.color.empty()) AreaResize(from.color, size, &to->color, true);
+    if (!from.depth.empty()) AreaResize(from.depth, size, &to->depth, true);
     if (planes) UnpackLevel(*to, planes);
     return;
   }
@@ -284,9 +284,10 @@ void ResampleLevel(const LevelImages& from, cv::Size size, std::vector<float> st
   const cv::Mat &c = from.color, &d = from.depth;
   if (!c.empty())
     AreaResize([&](int y) { return c.ptr<float>(y); }, c.size(), c.channels(), size, &to->color,
-               ColorSink(planes, size.width));
+               ColorSink(planes, size.width), true);
   if (!d.empty())
-    AreaResize([&](int y) { return d.ptr<float>(y); }, d.size(), 2, size, &to->depth, DepthSink(planes, size.width));
+    AreaResize([&](int y) { return d.ptr<float>(y); }, d.size(), 2, size, &to->depth, DepthSink(planes, size.width),
+               true);
 }
 
 void UnpackLevel(const LevelImages& img, LevelPlanes* planes) {

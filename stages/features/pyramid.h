@@ -52,7 +52,8 @@ cv::Mat ScratchImage(std::vector<float>* storage, cv::Size size, int channels = 
 // level (CV_32FC1); `depth` the pair (depth x validity, validity) per pixel
 // (CV_32FC2, metres). Averaging the pair and dividing gives the mean depth
 // over the valid part of each footprint, exactly also when chained level
-// to level. Either may be empty.
+// to level. Either may be empty. Every value is finite and >= 0, which
+// lets the resampler skip zero weights (resample.h, finite_nonnegative).
 struct LevelImages {
   cv::Mat color;
   cv::Mat depth;

@@ -2,8 +2,8 @@
 // before issue #4, kept so that the tests and the benchmark hold the
 // optimised level images (pyramid.cc, resample.cc) and HDD (hdd.cc) to it:
 // the resampler, packing and unpacking below are the old ones verbatim,
-// HDD is ComputeHddReference, and HOG / HONV are the live ones (unchanged
-// by #4). Full pyramid, one thread.
+// HDD is ComputeHddReference, HOG is ComputeHogReference (hog_pre4.cc) and
+// HONV is the live one (unchanged by #4). Full pyramid, one thread.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -310,12 +310,12 @@ Status ComputeFeaturePyramidReference(const FeatureInput& in, const FeatureOptio
         for (const DescriptorBlock& b : out->layout.blocks) {
           const FeatureTarget target{lv.data.data(), g.cols(), lv.dims, b.offset, g.pad};
           if (b.name == "ihog") {
-            ComputeHog(planes.color, g, spans, target);
+            ComputeHogReference(planes.color, g, spans, target);
           } else if (b.name == "dhog") {
             cv::Mat mm(planes.depth_m.size(), CV_32FC1, GrowTo(&mm_store, planes.depth_m.total()));
             for (int y = 0; y < mm.rows; ++y)
               for (int x = 0; x < mm.cols; ++x) mm.at<float>(y, x) = 1000.0f * planes.depth_m.at<float>(y, x);
-            ComputeHog({mm}, g, spans, target);
+            ComputeHogReference({mm}, g, spans, target);
           } else if (b.name == "honv") {
             ComputeHonv(planes.depth_m, g, ScaleIntrinsics(in.K, g.scale_x, g.scale_y),
                         {o.honv_azimuth_bins, o.honv_zenith_bins, o.l2hys_clip}, spans, target);

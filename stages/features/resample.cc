@@ -19,6 +19,10 @@ struct AxisWeights {
   int taps = 0;
   std::vector<int> first;
   std::vector<float> w;  // out * taps
+  // taps == 3: the outputs whose third weight is not 0 (a footprint over 3
+  // input pixels; most span 2 when the step is below ~1.5, and exact
+  // halving always ends on a zero).
+  std::vector<int> third;
 };
 
 AxisWeights MakeAxis(int in, int out) {
@@ -41,6 +45,7 @@ AxisWeights MakeAxis(int in, int out) {
       total += w[t];
     }
     for (int t = 0; t < a.taps; ++t) a.w[static_cast<size_t>(j) * a.taps + t] = static_cast<float>(w[t] / total);
+    if (a.taps == 3 && a.w[static_cast<size_t>(j) * 3 + 2] != 0.0f) a.third.push_back(j);
   }
   return a;
 }
@@ -76,12 +81,12 @@ typedef float V4 __attribute__((vector_size(16)));
 typedef float V8 __attribute__((vector_size(32)));
 
 template <class V, int C>
-inline void VectorTaps(const float* __restrict t, const int* __restrict first, const float* __restrict w, int taps,
-                       int n, float* __restrict o) {
+inline void VectorTaps(const float* __restrict t, const int* __restrict first, const float* __restrict w, int stride,
+                       int taps, int n, float* __restrict o) {
   static_assert(sizeof(V) == C * sizeof(float), "one vector per pixel");
   for (int j = 0; j < n; ++j) {
     const float* s = t + static_cast<size_t>(first[j]) * C;
-    const float* wj = w + static_cast<size_t>(j) * taps;
+    const float* wj = w + static_cast<size_t>(j) * stride;
     V x, acc;
     std::memcpy(&x, s, sizeof x);
     acc = wj[0] * x;
@@ -93,8 +98,8 @@ inline void VectorTaps(const float* __restrict t, const int* __restrict first, c
   }
 }
 
-ORPOSE_HOT_LOOP void Taps8(const float* t, const int* first, const float* w, int taps, int n, float* o) {
-  VectorTaps<V8, 8>(t, first, w, taps, n, o);
+ORPOSE_HOT_LOOP void Taps8(const float* t, const int* first, const float* w, int stride, int taps, int n, float* o) {
+  VectorTaps<V8, 8>(t, first, w, stride, taps, n, o);
 }
 
 // C = 2: 4 output pixels per 8-float register (a 2-float vector per pixel
@@ -102,8 +107,8 @@ ORPOSE_HOT_LOOP void Taps8(const float* t, const int* first, const float* w, int
 // pixels and weights gathered lane by lane; each lane still computes
 // w[0] x[0] + w[1] x[1] + ... in order, so results equal VectorTaps'.
 template <class V, int C>
-inline void WideTaps(const float* __restrict t, const int* __restrict first, const float* __restrict w, int taps,
-                     int n, float* __restrict o) {
+inline void WideTaps(const float* __restrict t, const int* __restrict first, const float* __restrict w, int stride,
+                     int taps, int n, float* __restrict o) {
   constexpr int P = 8 / C;
   int j = 0;
   for (; j + P <= n; j += P) {
@@ -112,7 +117,7 @@ inline void WideTaps(const float* __restrict t, const int* __restrict first, con
       float xs[8], ws[8];
       for (int p = 0; p < P; ++p) {
         std::memcpy(xs + p * C, t + static_cast<size_t>(first[j + p] + k) * C, C * sizeof(float));
-        for (int c = 0; c < C; ++c) ws[p * C + c] = w[static_cast<size_t>(j + p) * taps + k];
+        for (int c = 0; c < C; ++c) ws[p * C + c] = w[static_cast<size_t>(j + p) * stride + k];
       }
       V8 x, wv;
       std::memcpy(&x, xs, sizeof x);
@@ -121,17 +126,33 @@ inline void WideTaps(const float* __restrict t, const int* __restrict first, con
     }
     std::memcpy(o + static_cast<size_t>(j) * C, &acc, sizeof acc);
   }
-  VectorTaps<V, C>(t, first + j, w + static_cast<size_t>(j) * taps, taps, n - j, o + static_cast<size_t>(j) * C);
+  VectorTaps<V, C>(t, first + j, w + static_cast<size_t>(j) * stride, stride, taps, n - j,
+                   o + static_cast<size_t>(j) * C);
 }
 
-ORPOSE_HOT_LOOP void Taps2(const float* t, const int* first, const float* w, int taps, int n, float* o) {
-  WideTaps<V2, 2>(t, first, w, taps, n, o);
+ORPOSE_HOT_LOOP void Taps2(const float* t, const int* first, const float* w, int stride, int taps, int n, float* o) {
+  WideTaps<V2, 2>(t, first, w, stride, taps, n, o);
 }
 
 // (The wide form measured slower for C = 4: GCC assembles the two pixels
 // through the stack.)
-ORPOSE_HOT_LOOP void Taps4(const float* t, const int* first, const float* w, int taps, int n, float* o) {
-  VectorTaps<V4, 4>(t, first, w, taps, n, o);
+ORPOSE_HOT_LOOP void Taps4(const float* t, const int* first, const float* w, int stride, int taps, int n, float* o) {
+  VectorTaps<V4, 4>(t, first, w, stride, taps, n, o);
+}
+
+// The third tap of the listed outputs, after a 2-tap pass: o += w2 * x2,
+// the last step of the 3-tap sum, so the result is the same float.
+template <class V, int C>
+void ThirdTap(const float* __restrict t, const int* __restrict first, const float* __restrict w,
+              const int* __restrict list, int m, float* __restrict o) {
+  for (int i = 0; i < m; ++i) {
+    const int j = list[i];
+    V x, acc;
+    std::memcpy(&x, t + static_cast<size_t>(first[j] + 2) * C, sizeof x);
+    std::memcpy(&acc, o + static_cast<size_t>(j) * C, sizeof acc);
+    acc += w[static_cast<size_t>(j) * 3 + 2] * x;
+    std::memcpy(o + static_cast<size_t>(j) * C, &acc, sizeof acc);
+  }
 }
 
 void TapsScalar(const float* __restrict t, const int* __restrict first, const float* __restrict w, int taps, int C,
@@ -149,17 +170,19 @@ void TapsScalar(const float* __restrict t, const int* __restrict first, const fl
 
 }  // namespace
 
-void AreaResize(const cv::Mat& src, cv::Size size, cv::Mat* dst) {
+void AreaResize(const cv::Mat& src, cv::Size size, cv::Mat* dst, bool finite_nonnegative) {
   ORPOSE_CHECK(src.depth() == CV_32F && !src.empty() && dst != &src);
   if (size == src.size()) {
     dst->create(size, src.type());
     src.copyTo(*dst);
     return;
   }
-  AreaResize([&](int y) { return src.ptr<float>(y); }, src.size(), src.channels(), size, dst);
+  AreaResize([&](int y) { return src.ptr<float>(y); }, src.size(), src.channels(), size, dst, nullptr,
+             finite_nonnegative);
 }
 
-void AreaResize(const RowSource& row, cv::Size src_size, int C, cv::Size size, cv::Mat* dst, const RowSink& sink) {
+void AreaResize(const RowSource& row, cv::Size src_size, int C, cv::Size size, cv::Mat* dst, const RowSink& sink,
+                bool finite_nonnegative) {
   ORPOSE_CHECK((C == 1 || C == 2 || C == 4 || C == 8) && src_size.width > 0 && src_size.height > 0);
   ORPOSE_CHECK(size.width >= 1 && size.height >= 1 && size.width <= src_size.width && size.height <= src_size.height);
   ORPOSE_CHECK(size != src_size);
@@ -168,6 +191,12 @@ void AreaResize(const RowSource& row, cv::Size src_size, int C, cv::Size size, c
                static_cast<double>(src_size.height) / size.height < 63);
   const AxisWeights ax = MakeAxis(src_size.width, size.width);
   const AxisWeights ay = MakeAxis(src_size.height, size.height);
+  // A zero third weight adds w * x = +0 to a sum that is not -0 when the
+  // values are finite and >= 0: skipping it leaves the sum unchanged.
+  // Worth it (a second pass over the rest) when at most half need it.
+  const bool two_taps = finite_nonnegative && ax.taps == 3 && (C == 2 || C == 4 || C == 8) &&
+                        2 * ax.third.size() <= static_cast<size_t>(size.width);
+  const int taps = two_taps ? 2 : ax.taps, m = static_cast<int>(ax.third.size());
   thread_local std::vector<float> tmp;
   const int n = src_size.width * C;
   float* t = GrowTo(&tmp, n);
@@ -192,11 +221,14 @@ void AreaResize(const RowSource& row, cv::Size src_size, int C, cv::Size size, c
     }
     float* o = dst->ptr<float>(i);
     if (C == 8) {
-      Taps8(t, ax.first.data(), ax.w.data(), ax.taps, size.width, o);
+      Taps8(t, ax.first.data(), ax.w.data(), ax.taps, taps, size.width, o);
+      if (two_taps) ThirdTap<V8, 8>(t, ax.first.data(), ax.w.data(), ax.third.data(), m, o);
     } else if (C == 4) {
-      Taps4(t, ax.first.data(), ax.w.data(), ax.taps, size.width, o);
+      Taps4(t, ax.first.data(), ax.w.data(), ax.taps, taps, size.width, o);
+      if (two_taps) ThirdTap<V4, 4>(t, ax.first.data(), ax.w.data(), ax.third.data(), m, o);
     } else if (C == 2) {
-      Taps2(t, ax.first.data(), ax.w.data(), ax.taps, size.width, o);
+      Taps2(t, ax.first.data(), ax.w.data(), ax.taps, taps, size.width, o);
+      if (two_taps) ThirdTap<V2, 2>(t, ax.first.data(), ax.w.data(), ax.third.data(), m, o);
     } else {
       TapsScalar(t, ax.first.data(), ax.w.data(), ax.taps, C, size.width, o);
     }

@@ -24,7 +24,11 @@ namespace orpose::features {
 // written in place when it has the size and type already. NaN spreads to
 // every output pixel it touches: carry invalid values as (value x validity,
 // validity) channel pairs instead (pyramid.h).
-void AreaResize(const cv::Mat& src, cv::Size size, cv::Mat* dst);
+// finite_nonnegative: the caller promises finite values >= 0 and no -0 (the
+// pyramid's packed images), which lets taps of weight 0 be skipped; the
+// result is the same bit for bit (a NaN or inf would no longer spread
+// through a zero weight).
+void AreaResize(const cv::Mat& src, cv::Size size, cv::Mat* dst, bool finite_nonnegative = false);
 
 // Row y of a source image (src_size, `channels` floats per pixel). The
 // resampler holds at most three consecutive rows at once, so a source may
@@ -38,6 +42,6 @@ using RowSink = std::function<void(int y, const float* row)>;
 // AreaResize from a row source to a strictly smaller `size`, the same
 // arithmetic in the same order (results equal AreaResize's bit for bit).
 void AreaResize(const RowSource& src, cv::Size src_size, int channels, cv::Size size, cv::Mat* dst,
-                const RowSink& sink = nullptr);
+                const RowSink& sink = nullptr, bool finite_nonnegative = false);
 
 }  // namespace orpose::features

@@ -3,6 +3,7 @@
 // level selection, guided == full where it computes, thread determinism.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
 #include "stages/features/feature_set.h"
@@ -62,6 +63,26 @@ TEST(Resample, AreaMeansConserveAndHalveExactly) {
   AreaResize(two, cv::Size(29, 17), &out2);
   cv::extractChannel(out2, plane, 0);
   EXPECT_EQ(cv::countNonZero(plane != odd), 0);
+}
+
+// finite_nonnegative skips zero weights: the same floats, bit for bit, for
+// every channel count and for steps below and at 2 (exact halving).
+TEST(Resample, SkippingZeroWeightsOnFiniteNonNegativeValuesChangesNoBit) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0, 255);
+  for (const int C : {1, 2, 4, 8}) {
+    cv::Mat src(97, 131, CV_32FC(C));
+    for (int y = 0; y < src.rows; ++y)
+      for (int i = 0; i < src.cols * C; ++i) src.ptr<float>(y)[i] = i % 5 == 0 ? 0.0f : u(rng);
+    for (const cv::Size s : {cv::Size(122, 90), cv::Size(101, 77), cv::Size(70, 52), cv::Size(66, 49)}) {
+      cv::Mat plain, skip;
+      AreaResize(src, s, &plain);
+      AreaResize(src, s, &skip, true);
+      ASSERT_EQ(plain.size(), skip.size());
+      EXPECT_EQ(std::memcmp(plain.data, skip.data, plain.total() * plain.elemSize()), 0)
+          << C << " channels to " << s.width << "x" << s.height;
+    }
+  }
 }
 
 TEST(Resample, DepthHolesAverageOnlyValidPixels) {

@@ -9,9 +9,12 @@
 
 #include <random>
 
+#include <opencv2/core.hpp>
+
 #include "io/depth_image.h"
 #include "stages/features/feature_set.h"
 #include "stages/features/hdd.h"
+#include "stages/features/hog.h"
 #include "tests/stages/features_test_util.h"
 
 namespace orpose::features {
@@ -119,6 +122,69 @@ TEST(FeatureReference, HddMatchesTheReferenceForOtherStepsEdgesAndSpans) {
     ComputeHddReference(depth, g, p, spans, ref.Target());
     EXPECT_EQ(fast.data, ref.data) << p.dims() << " dims";
   }
+}
+
+// ComputeHog (rows scattered in pairs, vectorised snapping and texture
+// sums) against its previous version, bit for bit: colour (3 planes) and one
+// plane, full and partial spans, even and odd heights.
+TEST(FeatureReference, HogMatchesThePreviousVersionExactly) {
+  const FeatureInput in = PclFrame();
+  std::vector<cv::Mat> bgr(3);
+  cv::split(in.bgr, bgr);
+  std::vector<cv::Mat> color;
+  for (int c = 2; c >= 0; --c) {
+    cv::Mat f;
+    bgr[c].convertTo(f, CV_32F);
+    color.push_back(f);
+  }
+  cv::Mat depth_mm = 1000.0f * testing::RandomDepth(131, 97, 0.15, 3);
+  for (const auto& planes : {color, std::vector<cv::Mat>{depth_mm}, std::vector<cv::Mat>{color[0].rowRange(0, 413)}}) {
+    const LevelGeometry g = Geometry(planes[0].cols, planes[0].rows);
+    for (const bool partial : {false, true}) {
+      CellSpans spans = FullSpans(g);
+      if (partial) spans[1] = {2, 5}, spans[4] = {}, spans[g.out_y - 1] = {1, 3};
+      Cells fast(g, kHogDims), ref(g, kHogDims);
+      ComputeHog(planes, g, spans, fast.Target());
+      ComputeHogReference(planes, g, spans, ref.Target());
+      EXPECT_EQ(fast.data, ref.data) << planes.size() << " planes, " << g.width << "x" << g.height
+                                     << (partial ? ", partial spans" : "");
+    }
+  }
+}
+
+// The AVX2 vote kernel and the baseline loop (SetHddAvx2(false)) on the
+// same inputs, bit for bit, and the baseline against the reference: the
+// path a CPU without AVX2 runs stays tested on one with it.
+TEST(FeatureReference, HddAvx2AndBaselineVotesAgreeExactly) {
+  const FeatureInput in = PclFrame();
+  const cv::Mat random = testing::RandomDepth(131, 97, 0.15, 3);
+  const HddParams params[] = {{{1, 2, 3}, {-0.2, -0.08, -0.03, -0.01, 0, 0.01, 0.03, 0.08, 0.2}, 0.2},
+                              {{1, 3}, {-0.05, 0, 0.05}, 0.3},
+                              {{2}, {0.0}, 0.2}};
+  const bool was = SetHddAvx2(true);
+  for (const cv::Mat& depth : {in.depth_m, random}) {
+    const LevelGeometry g = Geometry(depth.cols, depth.rows);
+    CellSpans spans = FullSpans(g);
+    spans[1] = {2, 5};
+    spans[4] = {};
+    for (const HddParams& p : params) {
+      Cells avx2(g, p.dims()), base(g, p.dims()), ref(g, p.dims());
+      SetHddAvx2(true);
+      ComputeHdd(depth, g, p, spans, avx2.Target());
+      SetHddAvx2(false);
+      ComputeHdd(depth, g, p, spans, base.Target());
+      ComputeHddReference(depth, g, p, spans, ref.Target());
+      EXPECT_EQ(avx2.data, base.data) << depth.cols << "x" << depth.rows << ", " << p.dims() << " dims";
+      EXPECT_EQ(base.data, ref.data) << depth.cols << "x" << depth.rows << ", " << p.dims() << " dims";
+    }
+  }
+  FeatureOptions o;
+  o.descriptors = {"hdd"};
+  FeaturePyramid base, ref;
+  ASSERT_TRUE(ComputeFeaturePyramid(in, o, 1, &base).ok());
+  ASSERT_TRUE(ComputeFeaturePyramidReference(in, o, &ref).ok());
+  EXPECT_EQ(WorstDifference(base, ref), 0.0);
+  SetHddAvx2(was);
 }
 
 }  // namespace
