@@ -11,6 +11,7 @@
 
 #include "io/atomic_file.h"
 #include "pipeline/cli.h"
+#include "tests/stages/cli_test_util.h"
 #include "stages/eval/eval_commands.h"
 #include "tests/stages/eval_test_util.h"
 
@@ -20,34 +21,17 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = testing_stages::CliResult;
 
 Result Eval(std::vector<std::string> args) {
   StageRegistry registry;
   CommandTable table;
   AddEvalCommands(&table);
-  args.insert(args.begin(), {"orpose", "eval"});
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  Result r;
-  r.code = RunCli(static_cast<int>(argv.size()), argv.data(), registry, table);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  r.out = ::testing::internal::GetCapturedStdout();
-  r.err = ::testing::internal::GetCapturedStderr();
-  return r;
+  args.insert(args.begin(), "eval");
+  return testing_stages::RunCliCaptured(registry, table, args);
 }
 
-json ReadJson(const std::string& path) {
-  std::string text;
-  EXPECT_TRUE(ReadFileToString(path, &text).ok()) << path;
-  return text.empty() ? json() : json::parse(text);
-}
+json ReadJson(const std::string& path) { return testing_stages::ReadJsonFile(path); }
 
 TEST(EvalPriorAlpha, LabelsWithTheGivenAlphaAndReportsIt) {
   const std::string dir =

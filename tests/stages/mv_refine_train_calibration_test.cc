@@ -30,6 +30,7 @@
 #include "io/mvor_annotations.h"
 #include "io/recording.h"
 #include "pipeline/cli.h"
+#include "tests/stages/cli_test_util.h"
 #include "stages/fusion/fusion_stage.h"
 #include "stages/mv_refine/part_lengths.h"
 #include "stages/mv_refine/platt.h"
@@ -162,35 +163,17 @@ StageRegistry Registry() {
   return registry;
 }
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = testing_stages::CliResult;
 
 Result Cli(std::vector<std::string> args) {
   const StageRegistry registry = Registry();
   CommandTable table;
   AddEngineCommands(&table);
   AddStageCommands(&table);
-  args.insert(args.begin(), "orpose");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  Result r;
-  r.code = RunCli(static_cast<int>(argv.size()), argv.data(), registry, table);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  r.out = ::testing::internal::GetCapturedStdout();
-  r.err = ::testing::internal::GetCapturedStderr();
-  return r;
+  return testing_stages::RunCliCaptured(registry, table, args);
 }
 
-json ReadJson(const std::string& path) {
-  std::string text;
-  EXPECT_TRUE(ReadFileToString(path, &text).ok()) << path;
-  return text.empty() ? json() : json::parse(text);
-}
+json ReadJson(const std::string& path) { return testing_stages::ReadJsonFile(path); }
 
 // A config over the tiny dataset; `scores` the pipeline's score instance.
 struct CalibSetup {

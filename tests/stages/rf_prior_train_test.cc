@@ -17,6 +17,7 @@
 
 #include "io/atomic_file.h"
 #include "pipeline/cli.h"
+#include "tests/stages/cli_test_util.h"
 #include "stages/eval/ground_truth.h"
 #include "stages/eval/prior_accuracy.h"
 #include "stages/eval/results_io.h"
@@ -32,10 +33,7 @@ using nlohmann::json;
 
 constexpr int kPerFrame = 8, kFrames = 10, kCameras = 2;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = testing_stages::CliResult;
 
 Result Cli(std::vector<std::string> args) {
   StageRegistry registry;
@@ -44,18 +42,7 @@ Result Cli(std::vector<std::string> args) {
   CommandTable table;
   AddEngineCommands(&table);
   AddStageCommands(&table);
-  args.insert(args.begin(), "orpose");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  Result r;
-  r.code = RunCli(static_cast<int>(argv.size()), argv.data(), registry, table);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  r.out = ::testing::internal::GetCapturedStdout();
-  r.err = ::testing::internal::GetCapturedStderr();
-  return r;
+  return testing_stages::RunCliCaptured(registry, table, args);
 }
 
 struct Dataset {
