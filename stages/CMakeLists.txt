@@ -33,3 +33,6 @@ target_link_libraries(orpose_stages PUBLIC orpose_experiments)
 # `orpose train calibration` (stages/mv_refine/train_calibration.h) is a
 # subcommand of `orpose train`; its library is in stages/mv_refine/.
 target_link_libraries(orpose_stage_train PUBLIC orpose_stage_mv_refine_train)
+# `orpose experiment multiview` (stages/experiments/multiview.h): §6.3's
+# Table 6.2 and Fig. 6.6 by cross-validation.
+target_link_libraries(orpose_stages PUBLIC orpose_experiments_multiview)

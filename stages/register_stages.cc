@@ -3,6 +3,7 @@
 #include "stages/depth_decode/depth_decode.h"
 #include "stages/eval/eval_commands.h"
 #include "stages/experiments/fig_5_1_command.h"
+#include "stages/experiments/multiview_command.h"
 #include "stages/features/features_stage.h"
 #include "stages/fusion/fusion_stage.h"
 #include "stages/mv_refine/mv_refine_stage.h"
@@ -41,7 +42,7 @@ void AddStageCommands(CommandTable* table) {
   eval::AddEvalCommands(table);
   train::AddTrainCommands(table);
   sweep::AddSweepCommands(table);
-  temporal::AddExperimentCommands(table, {experiments::Fig51Command()});
+  temporal::AddExperimentCommands(table, {experiments::Fig51Command(), experiments::MultiviewCommand()});
 }
 
 }  // namespace orpose

@@ -7,7 +7,16 @@ namespace orpose {
 Status RunCandidatesStage(const std::string& pipeline, const std::string& recording_dir, const std::string& stage,
                           int threads, const StageRegistry& registry, std::unique_ptr<Session>* session,
                           std::vector<CandidateShard>* shards) {
-  ORPOSE_RETURN_IF_ERROR(Session::Open(pipeline, {"recording=" + recording_dir}, registry, session));
+  return RunCandidatesStage(pipeline, recording_dir, {}, stage, threads, registry, session, shards);
+}
+
+Status RunCandidatesStage(const std::string& pipeline, const std::string& recording_dir,
+                          const std::vector<std::string>& overrides, const std::string& stage, int threads,
+                          const StageRegistry& registry, std::unique_ptr<Session>* session,
+                          std::vector<CandidateShard>* shards) {
+  std::vector<std::string> sets = {"recording=" + recording_dir};
+  sets.insert(sets.end(), overrides.begin(), overrides.end());
+  ORPOSE_RETURN_IF_ERROR(Session::Open(pipeline, sets, registry, session));
   Session& s = **session;
   const int node = s.graph().Find(stage);
   if (node < 0) return Status::Error("'" + pipeline + "': field 'stages': no instance named '" + stage + "'");

@@ -30,4 +30,13 @@ Status RunCandidatesStage(const std::string& pipeline, const std::string& record
                           int threads, const StageRegistry& registry, std::unique_ptr<Session>* session,
                           std::vector<CandidateShard>* shards);
 
+// The same with further "key.path=value" overrides applied after the
+// recording's (the --set of `orpose run`: a frame selection, added stage
+// instances), for commands that compose a pipeline per fold
+// (`orpose experiment multiview`, stages/experiments/multiview.h).
+Status RunCandidatesStage(const std::string& pipeline, const std::string& recording_dir,
+                          const std::vector<std::string>& overrides, const std::string& stage, int threads,
+                          const StageRegistry& registry, std::unique_ptr<Session>* session,
+                          std::vector<CandidateShard>* shards);
+
 }  // namespace orpose
