@@ -106,9 +106,9 @@ Status WritePivotPlot(const std::string& path, const SweepConfig& cfg, const Swe
     s.label = g.cols[c];
     for (size_t r = 0; r < g.rows.size(); ++r) {
       const json* st = g.stats[r][c];
-      const double v = Has(st) ? Get(*st, "mean") : 0;  // missing: an empty bar
+      const double v = Has(st) ? Get(*st, "mean") : std::nan("");  // not run: no bar (plots.h)
       s.y.push_back(v);
-      top = std::max(top, v);
+      if (!std::isnan(v)) top = std::max(top, v);
     }
     plot.series.push_back(std::move(s));
   }
