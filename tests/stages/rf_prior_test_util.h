@@ -163,4 +163,28 @@ inline void WriteAnnotations(const std::string& path, const std::vector<TestReco
   ASSERT_TRUE(WriteFileAtomic(path, root.dump(1)).ok());
 }
 
+// A StageContext over `rec` whose "pose3dps" input is the folders `dirs`
+// (the rf_prior stage run without the engine).
+class UpstreamDirsContext : public StageContext {
+ public:
+  UpstreamDirsContext(const Recording& rec, std::string out, std::vector<std::string> dirs)
+      : rec_(rec), out_(std::move(out)), dirs_(std::move(dirs)) {
+    fs::create_directories(out_);
+  }
+  const Recording& recording() const override { return rec_; }
+  int threads() const override { return 1; }
+  const std::string& output_dir() const override { return out_; }
+  std::vector<std::string> InputDirs(const std::string& input) const override {
+    return input == "pose3dps" ? dirs_ : std::vector<std::string>{};
+  }
+  std::vector<ShardId> InputShards(const std::string&) const override { return {}; }
+  void Progress(int64_t) override {}
+  bool cancelled() const override { return false; }
+
+ private:
+  const Recording& rec_;
+  std::string out_;
+  std::vector<std::string> dirs_;
+};
+
 }  // namespace orpose::rfprior_test

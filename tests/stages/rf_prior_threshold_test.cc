@@ -17,27 +17,7 @@ namespace orpose {
 namespace {
 namespace fs = std::filesystem;
 
-class DirContext : public StageContext {
- public:
-  DirContext(const Recording& rec, std::string out, std::vector<std::string> dirs)
-      : rec_(rec), out_(std::move(out)), dirs_(std::move(dirs)) {
-    fs::create_directories(out_);
-  }
-  const Recording& recording() const override { return rec_; }
-  int threads() const override { return 1; }
-  const std::string& output_dir() const override { return out_; }
-  std::vector<std::string> InputDirs(const std::string& input) const override {
-    return input == "pose3dps" ? dirs_ : std::vector<std::string>{};
-  }
-  std::vector<ShardId> InputShards(const std::string&) const override { return {}; }
-  void Progress(int64_t) override {}
-  bool cancelled() const override { return false; }
-
- private:
-  const Recording& rec_;
-  std::string out_;
-  std::vector<std::string> dirs_;
-};
+using DirContext = rfprior_test::UpstreamDirsContext;
 
 // Runs rf_prior with `threshold` ("" = unset) over the upstream in `in`;
 // returns the thresholds recorded and the rejected flags of every candidate.
