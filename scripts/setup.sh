@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libopencv-dev libeigen3-dev libopenimageio-dev openimageio-tools libopenexr-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libxxhash-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libfftw3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libfftw3-dev libceres-dev
 )
 
 missing=()

@@ -13,5 +13,5 @@ endif()
 
 # FFT scorer (fft_scorer.h): FFTW3 single precision (Debian libfftw3-dev).
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
-target_sources(orpose_stage_part_scoring PRIVATE fft_scorer.cc)
+target_sources(orpose_stage_part_scoring PRIVATE fft_scorer.cc bin_product.cc)
 target_link_libraries(orpose_stage_part_scoring PRIVATE PkgConfig::FFTW3F)

@@ -32,6 +32,12 @@ struct FeatureLevel {
   }
 };
 
+// The output cells [row_begin, row_end) x [col_begin, col_end) of a level
+// (part scoring's rectangles to score, eval_mask.h).
+struct CellRect {
+  int row_begin = 0, row_end = 0, col_begin = 0, col_end = 0;
+};
+
 struct FeaturePyramid {
   std::vector<std::string> descriptors;  // concatenation order, e.g. {"ihog", "hdd"}
   int feature_dims = 0;                  // per-cell vector length (every level)

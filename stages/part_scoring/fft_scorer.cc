@@ -2,18 +2,16 @@
 
 #include <fftw3.h>
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cstring>
 #include <mutex>
 
 #include "io/status.h"
+#include "stages/part_scoring/bin_product.h"
 #include "stages/pose3dps/parallel.h"
 
 namespace orpose {
 namespace {
-
-using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // FFTW's planner (plan creation and destruction) is not thread-safe, its
 // execute functions are: scorers are built concurrently (training mines
@@ -134,20 +132,53 @@ FftCorrelator::~FftCorrelator() {
   if (plans_->inverse) fftwf_destroy_plan(plans_->inverse);
 }
 
-std::vector<FftCorrelator::Box> FftCorrelator::Pack(const FeaturePyramid& pyramid, const std::vector<int>& levels,
-                                                    int* planes) const {
-  const int hr = top_ + bottom_, hc = left_ + right_, th = n_ - hr, tw = m_ - hc;
-  std::vector<Box> boxes;
-  for (int l : levels) {
-    const int H = pyramid.levels[l].rows(), W = pyramid.levels[l].cols();
-    for (int r0 = 0; r0 < H; r0 += th) {
-      for (int c0 = 0; c0 < W; c0 += tw) {
-        Box b;
-        b.level = l, b.r0 = r0, b.c0 = c0, b.h = std::min(th, H - r0), b.w = std::min(tw, W - c0);
-        boxes.push_back(b);
-      }
+void FftCorrelator::Tile(int level, int H, int W, const std::vector<CellRect>* rects, std::vector<Box>* boxes) const {
+  const int th = n_ - top_ - bottom_, tw = m_ - left_ - right_;
+  // Per row, the columns [lo, hi) holding a rectangle cell (the union's
+  // extent; every column without rectangles).
+  std::vector<int> lo(H, rects ? W : 0), hi(H, rects ? 0 : W);
+  if (rects) {
+    for (const CellRect& b : *rects) {
+      const int r0 = std::max(0, b.row_begin), r1 = std::min(H, b.row_end);
+      const int c0 = std::max(0, b.col_begin), c1 = std::min(W, b.col_end);
+      if (c0 >= c1) continue;
+      for (int r = r0; r < r1; ++r) lo[r] = std::min(lo[r], c0), hi[r] = std::max(hi[r], c1);
     }
   }
+  for (int r = 0; r < H;) {
+    if (lo[r] >= hi[r]) {
+      ++r;
+      continue;
+    }
+    const int end = std::min(H, r + th);
+    int cl = W, ch = 0;
+    for (int y = r; y < end; ++y) {
+      if (lo[y] < hi[y]) cl = std::min(cl, lo[y]), ch = std::max(ch, hi[y]);
+    }
+    for (int c = cl; c < ch; c += tw) {
+      const int ce = std::min(ch, c + tw);
+      // The chunk's rows and columns that hold a rectangle cell.
+      int y0 = end, y1 = r, x0 = ce, x1 = c;
+      for (int y = r; y < end; ++y) {
+        const int a = std::max(c, lo[y]), e = std::min(ce, hi[y]);
+        if (a >= e) continue;
+        y0 = std::min(y0, y), y1 = y + 1, x0 = std::min(x0, a), x1 = std::max(x1, e);
+      }
+      if (y0 >= y1) continue;
+      Box b;
+      b.level = level, b.r0 = y0, b.c0 = x0, b.h = y1 - y0, b.w = x1 - x0;
+      boxes->push_back(b);
+    }
+    r = end;
+  }
+}
+
+std::vector<FftCorrelator::Box> FftCorrelator::Pack(const FeaturePyramid& pyramid, const std::vector<int>& levels,
+                                                    const std::vector<std::vector<CellRect>>* rects,
+                                                    int* planes) const {
+  const int hr = top_ + bottom_, hc = left_ + right_;
+  std::vector<Box> boxes;
+  for (int l : levels) Tile(l, pyramid.levels[l].rows(), pyramid.levels[l].cols(), rects ? &(*rects)[l] : nullptr, &boxes);
   // First fit over shelves, tallest boxes first (then widest; ties in
   // pyramid order, so the packing is a function of the level sizes).
   std::stable_sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) {
@@ -191,15 +222,17 @@ std::vector<FftCorrelator::Box> FftCorrelator::Pack(const FeaturePyramid& pyrami
   return boxes;
 }
 
-int FftCorrelator::PlaneCount(const FeaturePyramid& pyramid, const std::vector<int>& levels) const {
+int FftCorrelator::PlaneCount(const FeaturePyramid& pyramid, const std::vector<int>& levels,
+                              const std::vector<std::vector<CellRect>>* rects) const {
   int planes = 0;
-  Pack(pyramid, levels, &planes);
+  Pack(pyramid, levels, rects, &planes);
   return planes;
 }
 
-double FftCorrelator::Cost(int rows, int cols) const {
-  const int th = n_ - top_ - bottom_, tw = m_ - left_ - right_;
-  const int tiles = ((rows + th - 1) / th) * ((cols + tw - 1) / tw);
+double FftCorrelator::Cost(int rows, int cols, const std::vector<CellRect>* rects) const {
+  std::vector<Box> boxes;
+  Tile(0, rows, cols, rects, &boxes);
+  const double tiles = static_cast<double>(boxes.size());
   // Per plane, the bin GEMMs' multiply-adds (2D x 2T per bin) and the rest
   // (FFTs, copies), which on the bench (640x480 pyramid, D = 152, 60 maps,
   // plane 32; bench_part_scoring.cc prints the model against the timings)
@@ -211,9 +244,9 @@ double FftCorrelator::Cost(int rows, int cols) const {
 }
 
 void FftCorrelator::Score(const FeaturePyramid& pyramid, const std::vector<int>& levels, int threads,
-                          std::vector<ScoreLevel>* out) const {
+                          std::vector<ScoreLevel>* out, const std::vector<std::vector<CellRect>>* rects) const {
   int planes = 0;
-  const std::vector<Box> boxes = Pack(pyramid, levels, &planes);
+  const std::vector<Box> boxes = Pack(pyramid, levels, rects, &planes);
   if (planes == 0) return;
   std::vector<std::vector<const Box*>> in_plane(planes);
   for (const Box& b : boxes) in_plane[b.plane].push_back(&b);
@@ -250,10 +283,8 @@ void FftCorrelator::Score(const FeaturePyramid& pyramid, const std::vector<int>&
     // Per bin: all planes x all templates, multiply-accumulated over D.
     ParallelFor(bins_, threads, [&](int b0, int b1) {
       for (int b = b0; b < b1; ++b) {
-        Eigen::Map<const RowMat> F(fs.p + static_cast<size_t>(b) * pb * 2 * D, pb, 2 * D);
-        Eigen::Map<const RowMat> Wt(spectra_.data() + static_cast<size_t>(b) * 4 * D * T, 2 * D, 2 * T);
-        Eigen::Map<RowMat> S(os.p + static_cast<size_t>(b) * pb * 2 * T, pb, 2 * T);
-        S.noalias() = F * Wt;
+        BinProduct(fs.p + static_cast<size_t>(b) * pb * 2 * D, spectra_.data() + static_cast<size_t>(b) * 4 * D * T,
+                   os.p + static_cast<size_t>(b) * pb * 2 * T, pb, 2 * D, 2 * T);
       }
     });
     // Inverse: each plane's maps, then the tiles' cells into the score maps.

@@ -11,7 +11,7 @@
 // zero outside). Summed over the D feature planes, per frequency bin k the
 // scores of all planes p and templates t are one complex matrix product
 //   S_k (P x T) = F_k (P x D) * conj(W_k) (D x T)        (FFLD's eq. 6)
-// computed as one real GEMM (Eigen) on interleaved complex rows: row p is
+// computed as one real matrix product (bin_product.h) on interleaved complex rows: row p is
 // (Re F_p,0, Im F_p,0, Re F_p,1, ...), the right-hand side has the 2 x 2
 // block [[Re W, Im W], [-Im W, Re W]] (W conj'ed) at (d, t), so the product's
 // row p is (Re S_p,0, Im S_p,0, ...): 4 P D T real multiply-adds, as many as
@@ -33,6 +33,16 @@
 // (first fit, tallest boxes first) places in the planes. A box holds all its
 // cells read, so boxes need no margin between them and a tile's scores do
 // not depend on where it lies, up to float rounding.
+//
+// Eval rectangles (a depth-guided pyramid, eval_mask.h). The tiles then
+// cover only the rectangles' cells: the level is cut into bands of at most
+// N - hr rows from the first row holding a rectangle cell, each band into
+// column chunks of at most M - hc over the band's columns that hold one,
+// and each chunk is shrunk to the rows and columns of its rectangle cells
+// (chunks with none are dropped). Without rectangles (or with the whole
+// level as one) these are the plain tiles above, so the FFT's work follows
+// the mask's extent, not the level's: the guided pyramid's bands of
+// plausible depth, from a ceiling camera often a third of a level.
 //
 // Per batch of planes: D forward real FFTs per plane, one GEMM per bin,
 // num_maps inverse FFTs per plane, the tiles' cells copied out. FFTW plans
@@ -69,19 +79,24 @@ class FftCorrelator {
 
   // Scores the levels `levels` (indices into pyramid.levels) into
   // (*out)[l].maps, which the caller has allocated (num_maps CV_32FC1 maps
-  // of the level's size each); every cell of those maps is written.
-  void Score(const FeaturePyramid& pyramid, const std::vector<int>& levels, int threads,
-             std::vector<ScoreLevel>* out) const;
+  // of the level's size each). `rects` (optional, indexed like
+  // pyramid.levels): only the tiles that hold a cell of level l's
+  // rectangles are correlated (below); every cell of those rectangles is
+  // written, cells outside them may be left as they were. Null: every cell.
+  void Score(const FeaturePyramid& pyramid, const std::vector<int>& levels, int threads, std::vector<ScoreLevel>* out,
+             const std::vector<std::vector<CellRect>>* rects = nullptr) const;
 
-  // The estimated cost of scoring a rows x cols level, in real
-  // multiply-adds of the GEMM scorer (calibrated against it on the bench,
-  // see the .cc): TemplateScorer compares it with the GEMM's count for a
-  // level's eval rectangles.
-  double Cost(int rows, int cols) const;
+  // The estimated cost of scoring a rows x cols level (`rects`: only the
+  // tiles around them; null: the whole level), in real multiply-adds of the
+  // GEMM scorer (calibrated against it on the bench, see the .cc):
+  // TemplateScorer compares it with the GEMM's count for a level's eval
+  // rectangles.
+  double Cost(int rows, int cols, const std::vector<CellRect>* rects = nullptr) const;
 
   int plane() const { return n_; }
   // The number of planes the levels' tiles take (for the bench's table).
-  int PlaneCount(const FeaturePyramid& pyramid, const std::vector<int>& levels) const;
+  int PlaneCount(const FeaturePyramid& pyramid, const std::vector<int>& levels,
+                 const std::vector<std::vector<CellRect>>* rects = nullptr) const;
 
  private:
   struct Box {
@@ -89,7 +104,10 @@ class FftCorrelator {
     int plane = 0, y = 0, x = 0;                  // where its input region lies
   };
   struct Plans;
-  std::vector<Box> Pack(const FeaturePyramid& pyramid, const std::vector<int>& levels, int* planes) const;
+  // The tiles of one rows x cols level (see the .cc), appended to `boxes`.
+  void Tile(int level, int rows, int cols, const std::vector<CellRect>* rects, std::vector<Box>* boxes) const;
+  std::vector<Box> Pack(const FeaturePyramid& pyramid, const std::vector<int>& levels,
+                        const std::vector<std::vector<CellRect>>* rects, int* planes) const;
 
   int n_ = 0, m_ = 0, bins_ = 0;         // plane rows, columns; r2c bins n x (m/2 + 1)
   int dims_ = 0, maps_ = 0;

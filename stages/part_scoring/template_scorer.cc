@@ -102,7 +102,7 @@ bool TemplateScorer::ScoresByFft(const FeatureLevel& level, const std::vector<Ce
   const std::vector<CellRect>& rs = *rects;
   const bool whole = rs.size() == 1 && rs[0].row_begin == 0 && rs[0].col_begin == 0 && rs[0].row_end == level.rows() &&
                      rs[0].col_end == level.cols();
-  return whole || fft_->Cost(level.rows(), level.cols()) < GemmCost(rs);
+  return whole || fft_->Cost(level.rows(), level.cols(), &rs) < GemmCost(rs);
 }
 
 double TemplateScorer::GemmCost(const std::vector<CellRect>& rects) const {
@@ -200,7 +200,7 @@ ScoreMaps TemplateScorer::Score(const FeaturePyramid& pyramid, int threads,
     sl.maps.resize(layout_.num_maps());
     for (cv::Mat& m : sl.maps) m.create(sl.rows, sl.cols, CV_32FC1);
   }
-  fft_->Score(pyramid, fft, threads, &out.levels);
+  fft_->Score(pyramid, fft, threads, &out.levels, rects);
   if (!rects) return out;
   // The Score contract with rectangles: only their cells are scored.
   for (int l : fft) {

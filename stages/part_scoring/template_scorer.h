@@ -34,10 +34,6 @@
 
 namespace orpose {
 
-// The output cells [row_begin, row_end) x [col_begin, col_end) of a level.
-struct CellRect {
-  int row_begin = 0, row_end = 0, col_begin = 0, col_end = 0;
-};
 
 // How TemplateScorer correlates (part_scoring option `method`).
 enum class ScoringMethod { kGemm, kFft };
@@ -71,12 +67,13 @@ class TemplateScorer {
   // pyramid, whose features exist only around its eval cells
   // (stages/part_scoring/eval_mask.h, ScoreEvaluated).
   // kFft with `rects`: per level, whichever is cheaper by the cost models
-  // (FftCorrelator::Cost against GemmCost below) — the whole level in the
-  // frequency domain, cells outside the rectangles then set to -inf, or the
-  // rectangles' GEMMs. Sparse masks (a few small rectangles) go to the
-  // GEMMs, whose cost follows the rectangles' area; dense ones to the FFT,
-  // whose cost is the level's whatever the mask. The choice depends only on
-  // the level's size and rectangles, never on the thread count.
+  // (FftCorrelator::Cost against GemmCost below) — the FFT of the tiles
+  // that cover the rectangles (fft_scorer.h), cells outside the rectangles
+  // then set to -inf, or the rectangles' GEMMs. Sparse masks (a few small
+  // rectangles) go to the GEMMs, whose cost follows the rectangles' area;
+  // dense ones to the FFT, whose cost follows the tiles they touch. The
+  // choice depends only on the level's size and rectangles, never on the
+  // thread count.
   ScoreMaps Score(const FeaturePyramid& pyramid, int threads = 1,
                   const std::vector<std::vector<CellRect>>* rects = nullptr) const;
   // Whether Score correlates `level` in the frequency domain given its

@@ -11,15 +11,18 @@
 // Detection runs exactly as the held-out evaluation and the pipeline do it
 // (stages/train/mining.h DetectFrame: the same steps, in memory, no EXR).
 // Times are the mean over the frames (after one untimed warm-up detection
-// per configuration) of each step's process CPU seconds
+// per configuration; per frame the least of --repeat runs) of each step's process CPU seconds
 // (one thread: CPU = wall on an idle machine, steadier on a shared one) and
 // the wall total. The thesis's MATLAB implementation took 12 s per
 // view-frame on 6 cores (§5.3.4); the target of issue #5 is 150 ms on one.
 //
 //   orpose_bench_detect [--model M] [--dataset ROOT --recording R] [--frames N]
+//                       [--lpo 5|10] [--only SUBSTRING-OF-A-ROW-LABEL] (for profiling one row)
+//                       [--repeat R] (per frame and step the least of R runs; default 3)
 //
 // Without --dataset it renders a small sv-ct-like recording (configs/synth/
 // sv-ct.yaml's camera, 1-4 people) into a temporary folder.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -69,12 +72,16 @@ bool RenderDataset(const std::string& dir, std::string* root) {
 int main(int argc, char** argv) {
   std::string model_path = std::string(ORPOSE_SOURCE_DIR) + "/models/sv-ct-ihog-hdd-psi3d4.json";
   std::string root, recording = "day1";
-  int max_frames = 6;
+  int max_frames = 6, only_lpo = 0, repeat = 3;
+  std::string only;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--model")) model_path = argv[i + 1];
     if (!std::strcmp(argv[i], "--dataset")) root = argv[i + 1];
     if (!std::strcmp(argv[i], "--recording")) recording = argv[i + 1];
     if (!std::strcmp(argv[i], "--frames")) max_frames = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--lpo")) only_lpo = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--only")) only = argv[i + 1];
+    if (!std::strcmp(argv[i], "--repeat")) repeat = std::max(1, std::atoi(argv[i + 1]));
   }
   Pose3dpsModel model;
   if (Status st = ReadModelJson(model_path, &model); !st.ok()) {
@@ -118,13 +125,15 @@ int main(int argc, char** argv) {
               fs::path(model_path).filename().c_str(), PairwiseTypeName(model.pairwise), model.num_parts(),
               model.parts[0].num_mixtures(), model.feature_dims, frames.size(), frames[0].bgr.cols,
               frames[0].bgr.rows, fs::path(root).filename().c_str(), recording.c_str());
-  std::printf("CPU ms per view-frame (mean over the frames); thesis (MATLAB, 6 cores): 12000 ms; target 150 ms\n\n");
+  std::printf("CPU ms per view-frame (mean over the frames of the least of %d runs); thesis (MATLAB, 6 cores): 12000 ms; target 150 ms\n\n", repeat);
   std::printf("| %-36s | lpo | %8s | %8s | %8s | %8s | %8s | %6s |\n", "scorer, pyramid", "features", "scoring",
               "3DPS+NMS", "total", "wall", "cands");
   std::printf("|%s|-----|----------|----------|----------|----------|----------|--------|\n",
               std::string(38, '-').c_str());
   for (int lpo : {5, 10}) {
+    if (only_lpo && lpo != only_lpo) continue;
     for (const Config& c : configs) {
+      if (!only.empty() && std::string(c.label).find(only) == std::string::npos) continue;
       features::FeatureOptions fo;
       fo.descriptors = model.descriptors;
       fo.cell_size = model.cell_size;
@@ -137,27 +146,36 @@ int main(int argc, char** argv) {
       infer.detection.threshold = 0;
       double f_s = 0, s_s = 0, p_s = 0, wall = 0;
       size_t cands = 0;
-      // One untimed detection first: the FFT scorer's template spectra are
-      // computed once per model (then shared, template_scorer.cc), as a
-      // pipeline run pays them once per process, not per view-frame.
+      // Built once per configuration, as the part_scoring stage builds one
+      // per shard. One untimed detection first: the FFT scorer's template
+      // spectra are computed once per model (then shared,
+      // template_scorer.cc), as a pipeline run pays them once per process.
+      const TemplateScorer scorer(model, c.method);
       {
         std::vector<SkeletonCandidate> warm;
-        if (Status st = DetectFrame(model, frames[0], fo, infer, &warm, nullptr, c.method); !st.ok()) {
+        if (Status st = DetectFrame(scorer, model, frames[0], fo, infer, &warm); !st.ok()) {
           std::fprintf(stderr, "%s\n", st.message().c_str());
           return 1;
         }
       }
+      // Per frame and step, the least CPU time of `repeat` detections (the
+      // shared machine's noise only ever adds time).
       for (const LoadedFrame& frame : frames) {
-        std::vector<SkeletonCandidate> found;
-        DetectStats stats;
-        const auto t0 = std::chrono::steady_clock::now();
-        if (Status st = DetectFrame(model, frame, fo, infer, &found, &stats, c.method); !st.ok()) {
-          std::fprintf(stderr, "%s\n", st.message().c_str());
-          return 1;
+        double fb = 1e30, sb = 1e30, pb = 1e30, wb = 1e30;
+        for (int rep = 0; rep < repeat; ++rep) {
+          std::vector<SkeletonCandidate> found;
+          DetectStats stats;
+          const auto t0 = std::chrono::steady_clock::now();
+          if (Status st = DetectFrame(scorer, model, frame, fo, infer, &found, &stats); !st.ok()) {
+            std::fprintf(stderr, "%s\n", st.message().c_str());
+            return 1;
+          }
+          wb = std::min(wb, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          fb = std::min(fb, stats.features_cpu_s), sb = std::min(sb, stats.scoring_cpu_s);
+          pb = std::min(pb, stats.pose3dps_cpu_s);
+          if (rep == 0) cands += found.size();
         }
-        wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        f_s += stats.features_cpu_s, s_s += stats.scoring_cpu_s, p_s += stats.pose3dps_cpu_s;
-        cands += found.size();
+        f_s += fb, s_s += sb, p_s += pb, wall += wb;
       }
       const double n = static_cast<double>(frames.size());
       std::printf("| %-36s | %3d | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %6.1f |\n", c.label, lpo,

@@ -49,6 +49,7 @@ Status EvaluateHeldOut(const Pose3dpsModel& model, const TrainPartsOptions& o, c
   infer.detection.threshold = o.evaluation.threshold;
   infer.threads = o.threads;
   std::vector<std::vector<SkeletonCandidate>> found(frames.size());
+  const TemplateScorer scorer(model, kDefaultScoringMethod);  // once, as the pipeline's per shard
   DetectStats sum;
   double load_s = 0;
   const double t0 = Now();
@@ -59,7 +60,7 @@ Status EvaluateHeldOut(const Pose3dpsModel& model, const TrainPartsOptions& o, c
     Status st = LoadFrame(*data, data->frames()[frames[i]], false, &frame);
     load_s += Now() - tl;
     DetectStats ds;
-    if (st.ok()) st = DetectFrame(model, frame, o.features, infer, &found[i], &ds);
+    if (st.ok()) st = DetectFrame(scorer, model, frame, o.features, infer, &found[i], &ds);
     sum.features_s += ds.features_s;
     sum.scoring_s += ds.scoring_s;
     sum.pose3dps_s += ds.pose3dps_s;

@@ -24,9 +24,9 @@ double CpuNow() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-Status Detect(const Pose3dpsModel& model, const LoadedFrame& frame, const features::FeatureOptions& features,
-              const InferOptions& options, FeaturePyramid* pyramid, std::vector<SkeletonCandidate>* out,
-              DetectStats* stats = nullptr, ScoringMethod scoring = kDefaultScoringMethod) {
+Status Detect(const TemplateScorer& scorer, const Pose3dpsModel& model, const LoadedFrame& frame,
+              const features::FeatureOptions& features, const InferOptions& options, FeaturePyramid* pyramid,
+              std::vector<SkeletonCandidate>* out, DetectStats* stats = nullptr) {
   DetectStats local;
   DetectStats& s = stats ? *stats : local;
   s = DetectStats();
@@ -51,7 +51,6 @@ Status Detect(const Pose3dpsModel& model, const LoadedFrame& frame, const featur
   // scored only around them, every other cell -inf (eval_mask.h).
   std::vector<std::vector<CellRect>> rects;
   s.score_cells_evaluated = EvalRects(*pyramid, &rects);
-  const TemplateScorer scorer(model, scoring);
   ScoreMaps maps = ScoreEvaluated(scorer, *pyramid, 1);
   for (const std::vector<CellRect>& level : rects) {
     for (const CellRect& b : level)
@@ -77,7 +76,15 @@ Status DetectFrame(const Pose3dpsModel& model, const LoadedFrame& frame, const f
                    const InferOptions& options, std::vector<SkeletonCandidate>* out, DetectStats* stats,
                    ScoringMethod scoring) {
   FeaturePyramid pyramid;
-  return Detect(model, frame, features, options, &pyramid, out, stats, scoring);
+  const TemplateScorer scorer(model, scoring);
+  return Detect(scorer, model, frame, features, options, &pyramid, out, stats);
+}
+
+Status DetectFrame(const TemplateScorer& scorer, const Pose3dpsModel& model, const LoadedFrame& frame,
+                   const features::FeatureOptions& features, const InferOptions& options,
+                   std::vector<SkeletonCandidate>* out, DetectStats* stats) {
+  FeaturePyramid pyramid;
+  return Detect(scorer, model, frame, features, options, &pyramid, out, stats);
 }
 
 Status MineFrame(const Pose3dpsModel& model, const WeightLayout& layout, const LoadedFrame& frame,
@@ -85,7 +92,8 @@ Status MineFrame(const Pose3dpsModel& model, const WeightLayout& layout, const L
                  std::vector<MinedNegative>* out) {
   FeaturePyramid pyramid;
   std::vector<SkeletonCandidate> found;
-  ORPOSE_RETURN_IF_ERROR(Detect(model, frame, features, options.infer, &pyramid, &found));
+  const TemplateScorer scorer(model, kDefaultScoringMethod);
+  ORPOSE_RETURN_IF_ERROR(Detect(scorer, model, frame, features, options.infer, &pyramid, &found));
   out->clear();
   for (const SkeletonCandidate& c : found) {
     if (static_cast<int>(out->size()) >= options.keep) break;

@@ -69,5 +69,13 @@ struct DetectStats {
 Status DetectFrame(const Pose3dpsModel& model, const LoadedFrame& frame, const features::FeatureOptions& features,
                    const InferOptions& options, std::vector<SkeletonCandidate>* out, DetectStats* stats = nullptr,
                    ScoringMethod scoring = kDefaultScoringMethod);
+// The same with a scorer built once from `model` by the caller, as the
+// part_scoring stage builds one per shard: building one digests the whole
+// model (ModelHash, ~15 ms for 60 templates of 5 x 5 x 152) and, per
+// frame, that is 5-10 % of a detection. `scorer` must come from `model`
+// as it is now (a model changed since gives a stale scorer).
+Status DetectFrame(const TemplateScorer& scorer, const Pose3dpsModel& model, const LoadedFrame& frame,
+                   const features::FeatureOptions& features, const InferOptions& options,
+                   std::vector<SkeletonCandidate>* out, DetectStats* stats = nullptr);
 
 }  // namespace orpose::train

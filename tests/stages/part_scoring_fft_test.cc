@@ -85,6 +85,37 @@ bool SameBytes(const ScoreMaps& a, const ScoreMaps& b) {
   return true;
 }
 
+// Level l of `part`: inside its rectangles equal to `ref` within tol x the
+// level's largest |score| (tol 0: exactly), -inf everywhere else.
+void ExpectScoredInRects(const ScoreMaps& part, const ScoreMaps& ref, const std::vector<std::vector<CellRect>>& rects,
+                         size_t l, double tol) {
+  const float ninf = -std::numeric_limits<float>::infinity();
+  cv::Mat in(ref.levels[l].rows, ref.levels[l].cols, CV_8U, cv::Scalar(0));
+  for (const CellRect& b : rects[l]) in(cv::Range(b.row_begin, b.row_end), cv::Range(b.col_begin, b.col_end)).setTo(1);
+  double mag = 0;
+  for (const cv::Mat& m : ref.levels[l].maps) {
+    cv::Mat finite = m.clone();
+    finite.setTo(0, m == ninf);
+    mag = std::max(mag, cv::norm(finite, cv::NORM_INF));
+  }
+  for (size_t m = 0; m < ref.levels[l].maps.size(); ++m) {
+    const cv::Mat& a = part.levels[l].maps[m];
+    const cv::Mat& b = ref.levels[l].maps[m];
+    for (int r = 0; r < a.rows; ++r) {
+      for (int c = 0; c < a.cols; ++c) {
+        if (!in.at<uint8_t>(r, c)) {
+          ASSERT_EQ(a.at<float>(r, c), ninf) << "level " << l << " at " << r << "," << c;
+        } else if (tol == 0) {
+          ASSERT_EQ(a.at<float>(r, c), b.at<float>(r, c)) << "level " << l << " map " << m << " at " << r << "," << c;
+        } else {
+          ASSERT_NEAR(a.at<float>(r, c), b.at<float>(r, c), tol * mag)
+              << "level " << l << " map " << m << " at " << r << "," << c;
+        }
+      }
+    }
+  }
+}
+
 const std::vector<std::pair<int, int>> kSizes = {
     {80, 106},  // the 640x480 pyramid's first level: tiled
     {29, 31}, {17, 23}, {12, 9}, {5, 7}, {4, 5}, {3, 2}, {1, 1}, {2, 13}, {37, 3}};
@@ -168,28 +199,38 @@ TEST(PartScoringFft, RectanglesGoToTheCheaperMethod) {
   const ScoreMaps gemm_part = gemm.Score(pyr, 1, &rects);
   const ScoreMaps part = fft.Score(pyr, 1, &rects);
   for (int threads : {2, 3}) EXPECT_TRUE(SameBytes(part, fft.Score(pyr, threads, &rects))) << threads;
-  const float ninf = -std::numeric_limits<float>::infinity();
   for (size_t l = 0; l < rects.size(); ++l) {
-    cv::Mat in(whole.levels[l].rows, whole.levels[l].cols, CV_8U, cv::Scalar(0));
-    for (const CellRect& b : rects[l]) in(cv::Range(b.row_begin, b.row_end), cv::Range(b.col_begin, b.col_end)).setTo(1);
-    double mag = 0;
-    for (const cv::Mat& m : whole.levels[l].maps) mag = std::max(mag, cv::norm(m, cv::NORM_INF));
-    for (size_t m = 0; m < whole.levels[l].maps.size(); ++m) {
-      const cv::Mat& a = part.levels[l].maps[m];
-      for (int r = 0; r < a.rows; ++r) {
-        for (int c = 0; c < a.cols; ++c) {
-          if (!in.at<uint8_t>(r, c)) {
-            ASSERT_EQ(a.at<float>(r, c), ninf) << "level " << l << " at " << r << "," << c;
-          } else if (l == 1) {
-            ASSERT_EQ(a.at<float>(r, c), gemm_part.levels[l].maps[m].at<float>(r, c)) << "the GEMM's rectangle";
-          } else {
-            ASSERT_NEAR(a.at<float>(r, c), whole.levels[l].maps[m].at<float>(r, c), 1e-5 * mag)
-                << "level " << l << " map " << m << " at " << r << "," << c;
-          }
-        }
-      }
-    }
+    if (l == 1) ExpectScoredInRects(part, gemm_part, rects, l, 0);  // the GEMM's rectangle
+    else ExpectScoredInRects(part, whole, rects, l, 1e-5);
   }
+}
+
+// A depth-guided level's mask from a ceiling camera: separate blobs and a
+// band. The FFT correlates only the tiles around them (fft_scorer.h), so it
+// takes fewer planes and costs less than the whole level, and its scores in
+// the rectangles are the whole level's up to rounding.
+TEST(PartScoringFft, MaskedLevelsCorrelateOnlyTheTilesAroundTheirRectangles) {
+  const int dims = 13;
+  const Pose3dpsModel model = MixedSizeModel(dims);
+  const FeaturePyramid pyr = RandomPyramid(dims, 11, {{80, 106}, {64, 85}, {40, 50}});
+  const TemplateScorer fft(model, ScoringMethod::kFft);
+  const TemplateScorer gemm(model, ScoringMethod::kGemm);
+  const std::vector<std::vector<CellRect>> rects = {
+      {{5, 13, 3, 40}, {13, 21, 10, 35}, {50, 58, 60, 104}, {58, 66, 70, 100}},  // two blobs
+      {{30, 38, 0, 85}, {38, 46, 0, 85}},                                          // a band
+      {{0, 40, 0, 50}}};                                                           // the whole level
+  std::vector<int> all = {0, 1, 2};
+  EXPECT_LT(fft.fft()->PlaneCount(pyr, all, &rects), fft.fft()->PlaneCount(pyr, all));
+  for (int l : {0, 1}) {
+    const FeatureLevel& level = pyr.levels[l];
+    EXPECT_LT(fft.fft()->Cost(level.rows(), level.cols(), &rects[l]), fft.fft()->Cost(level.rows(), level.cols()));
+    EXPECT_TRUE(fft.ScoresByFft(level, &rects[l])) << "level " << l;
+  }
+  EXPECT_EQ(fft.fft()->Cost(40, 50, &rects[2]), fft.fft()->Cost(40, 50));
+  const ScoreMaps whole = gemm.Score(pyr);
+  const ScoreMaps part = fft.Score(pyr, 1, &rects);
+  for (int threads : {2, 3}) EXPECT_TRUE(SameBytes(part, fft.Score(pyr, threads, &rects))) << threads;
+  for (size_t l = 0; l < rects.size(); ++l) ExpectScoredInRects(part, whole, rects, l, 1e-5);
 }
 
 TEST(PartScoringFft, TheStageOptionNamesTheMethod) {
