@@ -67,6 +67,8 @@ struct InferOptions {
 };
 
 struct InferStats {
+  // invalid_states counts cells left without a state: no depth, or (3D
+  // types) no finite score for any part there, so not built (infer_frame.cc).
   int64_t states = 0, invalid_states = 0, filled_states = 0;
   int64_t candidates_before_nms = 0;  // root states above the threshold, all levels
   int64_t backtracked = 0;            // of which back-tracked (those that can survive the max_candidates cut)

@@ -69,11 +69,32 @@ StateSpace StateSpaceFromCellDepth(const std::vector<double>& depth, const Pinho
 }
 
 StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int rows, int cols, double scale,
-                           int cell_size, const StateSpaceOptions& options) {
+                           int cell_size, const StateSpaceOptions& options, const uint8_t* needed) {
   StateSpace ss = Empty(rows, cols, scale, cell_size);
   if (depth.empty()) return ss;
   ORPOSE_CHECK(depth.type() == CV_32FC1);
   std::vector<double> cell_depth(ss.size(), kNaN);
+  const int R = options.fill_radius_cells;
+  // The cells whose median is read: the needed ones and, for their fill,
+  // every cell within R of one (a separable dilation of the mask).
+  std::vector<uint8_t> read;
+  if (needed) {
+    std::vector<uint8_t> h(ss.size(), 0);
+    const int Rd = std::max(R, 0);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        if (!needed[r * cols + c]) continue;
+        for (int cc = std::max(0, c - Rd); cc <= std::min(cols - 1, c + Rd); ++cc) h[r * cols + cc] = 1;
+      }
+    }
+    read.assign(ss.size(), 0);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        if (!h[r * cols + c]) continue;
+        for (int rr = std::max(0, r - Rd); rr <= std::min(rows - 1, r + Rd); ++rr) read[rr * cols + c] = 1;
+      }
+    }
+  }
   // Column footprints once per level; samples in a buffer sized for the
   // largest footprint (no push_back in the pixel loop).
   std::vector<int> fx0(cols), fx1(cols);
@@ -92,6 +113,7 @@ StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int r
     int y0, y1;
     Footprint(r, ss.stride_px, depth.rows, &y0, &y1);
     for (int c = 0; c < cols; ++c) {
+      if (needed && !read[r * cols + c]) continue;
       const int x0 = fx0[c], x1 = fx1[c];
       size_t n = 0;
       for (int y = y0; y < y1; ++y) {
@@ -108,7 +130,6 @@ StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int r
   }
   std::vector<double> samples;
   // The fallback for cells without a measured depth (header comment).
-  const int R = options.fill_radius_cells;
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       const int s = r * cols + c;
@@ -117,7 +138,7 @@ StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int r
         Backproject(cam, &ss, s, cell_depth[s]);
         continue;
       }
-      if (R <= 0) continue;
+      if (R <= 0 || (needed && !needed[s])) continue;
       samples.clear();
       for (int rr = std::max(0, r - R); rr <= std::min(rows - 1, r + R); ++rr) {
         for (int cc = std::max(0, c - R); cc <= std::min(cols - 1, c + R); ++cc) {

@@ -59,8 +59,16 @@ struct StateSpace {
 // `depth`: CV_32FC1 metres at image resolution, NaN/<= 0 = invalid (the
 // depth_decode stage's depth.Z). Empty depth gives every state kInvalid
 // (fine for psi2d).
+//
+// `needed` (optional, rows*cols, 1 = needed): only these cells need their
+// state; every needed cell gets exactly the state it has without the mask
+// (its median, or its fill from the measured cells within
+// fill_radius_cells, which are read for it), the others may be left
+// kInvalid. For 3DPS on a depth-guided pyramid, whose cells outside the
+// eval mask score -inf for every part (infer_frame.cc): their states are
+// in no configuration, and the medians of a level read every pixel.
 StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int rows, int cols, double scale,
-                           int cell_size, const StateSpaceOptions& options = {});
+                           int cell_size, const StateSpaceOptions& options = {}, const uint8_t* needed = nullptr);
 
 // A state space with given per-cell depths (tests and benchmarks): `depth`
 // is rows*cols metres, NaN = invalid.

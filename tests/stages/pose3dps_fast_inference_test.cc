@@ -16,6 +16,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "stages/pose3dps/edge_messages.h"
 #include "stages/pose3dps/infer_frame.h"
@@ -488,6 +489,39 @@ TEST(Pose3dpsGating, GatedStatesAreInNoConfigurationAndEqualMinusInfScores) {
   }
 }
 
+// The reference of InferFrame: per level the whole state space (no
+// `needed` mask), the unaries, the stored neighbourhood map, SolveTree and
+// every root state above `threshold` back-tracked (before ranking and NMS).
+std::vector<SkeletonCandidate> ReferenceCandidates(const Pose3dpsModel& model, const Frame& f, const PinholeCamera& cam,
+                                                   const InferOptions& opt, double threshold) {
+  std::vector<SkeletonCandidate> all;
+  for (size_t l = 0; l < f.maps.levels.size(); ++l) {
+    const ScoreLevel& lv = f.maps.levels[l];
+    const StateSpace ss = BuildStateSpace(f.depth, cam, lv.rows, lv.cols, lv.scale, 6, opt.states);
+    LevelProblem pb;
+    pb.rows = lv.rows;
+    pb.cols = lv.cols;
+    for (int i = 0; i < model.num_parts(); ++i) {
+      std::vector<double> u;
+      for (int k = 0; k < model.parts[i].num_mixtures(); ++k) {
+        const cv::Mat& m = lv.maps[f.maps.Index(i, k)];
+        for (int s = 0; s < lv.rows * lv.cols; ++s) {
+          u.push_back(m.at<float>(s / lv.cols, s % lv.cols) + model.parts[i].mixtures[k].bias);
+        }
+      }
+      pb.unary.push_back(std::move(u));
+    }
+    const NeighbourhoodMap map = BuildNeighbourhoodMap(ss, cam, model.max_dist_3d_m);
+    pb.states = &ss;
+    pb.map = &map;
+    const LevelSolution sol = SolveTree(model, pb);
+    std::vector<SkeletonCandidate> c =
+        LevelCandidates(model, sol, ss, static_cast<int>(l), Eigen::Isometry3d::Identity(), threshold);
+    all.insert(all.end(), c.begin(), c.end());
+  }
+  return all;
+}
+
 TEST(Pose3dpsInferFrame, BacktrackingOnlyTheBestCandidatesChangesNothing) {
   // The reference: every root state above the threshold of every level
   // back-tracked, then ranked, cut and suppressed (detection.h).
@@ -504,37 +538,81 @@ TEST(Pose3dpsInferFrame, BacktrackingOnlyTheBestCandidatesChangesNothing) {
     std::vector<SkeletonCandidate> fast;
     InferStats st;
     ASSERT_TRUE(InferFrame(model, f.maps, f.depth, cam, Eigen::Isometry3d::Identity(), opt, &fast, &st).ok());
-    std::vector<SkeletonCandidate> all;
-    for (size_t l = 0; l < f.maps.levels.size(); ++l) {
-      const ScoreLevel& lv = f.maps.levels[l];
-      const StateSpace ss = BuildStateSpace(f.depth, cam, lv.rows, lv.cols, lv.scale, 6, opt.states);
-      LevelProblem pb;
-      pb.rows = lv.rows;
-      pb.cols = lv.cols;
-      for (int i = 0; i < model.num_parts(); ++i) {
-        std::vector<double> u;
-        for (int k = 0; k < model.parts[i].num_mixtures(); ++k) {
-          const cv::Mat& m = lv.maps[f.maps.Index(i, k)];
-          for (int s = 0; s < lv.rows * lv.cols; ++s) {
-            u.push_back(m.at<float>(s / lv.cols, s % lv.cols) + model.parts[i].mixtures[k].bias);
-          }
-        }
-        pb.unary.push_back(std::move(u));
-      }
-      const NeighbourhoodMap map = BuildNeighbourhoodMap(ss, cam, model.max_dist_3d_m);
-      pb.states = &ss;
-      pb.map = &map;
-      const LevelSolution sol = SolveTree(model, pb);
-      std::vector<SkeletonCandidate> c =
-          LevelCandidates(model, sol, ss, static_cast<int>(l), Eigen::Isometry3d::Identity(), -1);
-      all.insert(all.end(), c.begin(), c.end());
-    }
+    const std::vector<SkeletonCandidate> all = ReferenceCandidates(model, f, cam, opt, -1);
     EXPECT_EQ(st.candidates_before_nms, static_cast<int64_t>(all.size()));
     if (max_candidates < 1000) {
       EXPECT_LT(st.backtracked, st.candidates_before_nms);
     }
     ExpectSamePeople(fast, SuppressNonMaxima(all, opt.detection), "max_candidates " + std::to_string(max_candidates));
   }
+}
+
+// A depth-guided pyramid's score maps: -inf outside an eval mask (here a
+// band of rows per level and a blob). InferFrame then builds states only for
+// the cells with a finite score and their fill neighbourhoods
+// (state_space.h `needed`); the people equal the reference's, which builds
+// every state.
+TEST(Pose3dpsInferFrame, StatesOnlyWhereScoresAreFiniteChangeNothing) {
+  const PinholeCamera cam = SmallCamera();
+  SyntheticModelSpec spec;
+  spec.pairwise = PairwiseType::kPsi3D4;
+  spec.mixtures = 2;
+  const Pose3dpsModel model = MakeSyntheticModel(spec);
+  Frame f = MakeFrame(model, 43);
+  const float ninf = -std::numeric_limits<float>::infinity();
+  for (size_t l = 0; l < f.maps.levels.size(); ++l) {
+    ScoreLevel& lv = f.maps.levels[l];
+    cv::Mat keep(lv.rows, lv.cols, CV_8U, cv::Scalar(0));
+    keep(cv::Range(lv.rows / 3, std::max(lv.rows / 3 + 1, lv.rows / 2)), cv::Range::all()).setTo(1);
+    cv::circle(keep, {lv.cols * 3 / 4, lv.rows * 3 / 4}, std::max(1, lv.rows / 6), cv::Scalar(1), -1);
+    for (cv::Mat& m : lv.maps) m.setTo(ninf, keep == 0);
+  }
+  InferOptions opt;
+  opt.detection.threshold = -5;
+  opt.detection.max_candidates = 100000;
+  std::vector<SkeletonCandidate> fast;
+  InferStats st;
+  ASSERT_TRUE(InferFrame(model, f.maps, f.depth, cam, Eigen::Isometry3d::Identity(), opt, &fast, &st).ok());
+  const std::vector<SkeletonCandidate> all = ReferenceCandidates(model, f, cam, opt, -5);
+  ASSERT_FALSE(all.empty());
+  EXPECT_EQ(st.candidates_before_nms, static_cast<int64_t>(all.size()));
+  ExpectSamePeople(fast, SuppressNonMaxima(all, opt.detection), "masked maps");
+  // The 3D joints too: the needed cells' states are the full build's.
+  ASSERT_EQ(fast.size(), SuppressNonMaxima(all, opt.detection).size());
+}
+
+// BuildStateSpace with `needed`: every needed cell's state (kind and
+// position) is the full build's bit for bit, fills included; cells far from
+// any needed one are not computed.
+TEST(Pose3dpsStateSpaceNeeded, NeededCellsAreTheFullBuildsBitForBit) {
+  const PinholeCamera cam = SmallCamera();
+  SyntheticModelSpec spec;
+  const Frame f = MakeFrame(MakeSyntheticModel(spec), 44);
+  StateSpaceOptions opt;
+  opt.fill_radius_cells = 2;
+  const int rows = 40, cols = 53;
+  std::mt19937 rng(3);
+  std::vector<uint8_t> needed(rows * cols, 0);
+  for (int i = 0; i < 20; ++i) needed[rng() % needed.size()] = 1;
+  for (int r = 8; r < 16; ++r)
+    for (int c = 15; c < 22; ++c) needed[r * cols + c] = 1;  // around the hole: filled cells
+  const StateSpace full = BuildStateSpace(f.depth, cam, rows, cols, 1.0, 6, opt);
+  const StateSpace part = BuildStateSpace(f.depth, cam, rows, cols, 1.0, 6, opt, needed.data());
+  int filled = 0, skipped = 0;
+  for (int s = 0; s < rows * cols; ++s) {
+    if (!needed[s]) {
+      skipped += part.kind[s] == DepthKind::kInvalid && full.valid(s);
+      continue;
+    }
+    ASSERT_EQ(part.kind[s], full.kind[s]) << s;
+    filled += full.kind[s] == DepthKind::kFilled;
+    if (!full.valid(s)) continue;
+    ASSERT_EQ(part.x[s], full.x[s]) << s;
+    ASSERT_EQ(part.y[s], full.y[s]) << s;
+    ASSERT_EQ(part.z[s], full.z[s]) << s;
+  }
+  EXPECT_GT(filled, 0) << "the hole's cells are filled from their neighbours";
+  EXPECT_GT(skipped, rows * cols / 2) << "most cells are not needed and not computed";
 }
 
 }  // namespace
