@@ -1,6 +1,7 @@
 #include "stages/pose3dps/tree_dp.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "stages/pose3dps/edge_messages.h"
@@ -11,14 +12,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // mu_t(p) = max_k M_k(p) + b_ij^{k,t}; B_j,t(p) += mu_t(p), with the first
 // maximising k. Loops over p innermost (contiguous, vectorisable: the K x K
-// co-occurrence max was 10 % of a psi2d level with p outermost).
+// co-occurrence max was 10 % of a psi2d level with p outermost), the
+// running argmax kept as a double beside the running max so that both
+// selects are vector blends (scalar, this loop was 16 % of 3DPS on a
+// guided frame).
 void AddChildMessage(const PartModel& part, int Kp, int L, const EdgeMessages& msg, std::vector<double>* best,
-                     std::vector<int>* best_k, double* parent_belief, int* child_mixture) {
+                     std::vector<double>* best_k, double* parent_belief, int* child_mixture) {
   const int Kc = part.num_mixtures();
   best->resize(L);
   best_k->resize(L);
   double* b = best->data();
-  int* bk = best_k->data();
+  double* bk = best_k->data();
   for (int t = 0; t < Kp; ++t) {
     const double c0 = part.cooccurrence[0][t];
     const double* m0 = msg.value.data();
@@ -27,20 +31,37 @@ void AddChildMessage(const PartModel& part, int Kp, int L, const EdgeMessages& m
       bk[p] = 0;
     }
     for (int k = 1; k < Kc; ++k) {
-      const double ck = part.cooccurrence[k][t];
+      const double ck = part.cooccurrence[k][t], kd = k;
       const double* mk = msg.value.data() + static_cast<size_t>(k) * L;
-      for (int p = 0; p < L; ++p) {
+      // Two states a step in GCC vectors (GCC turned the scalar selects
+      // into branches and stores under a condition, which it cannot vectorise).
+      typedef double V2 __attribute__((vector_size(16)));
+      const V2 vck = V2{} + ck, vkd = V2{} + kd;
+      int p = 0;
+      for (; p + 2 <= L; p += 2) {
+        V2 m, bb, kk;
+        std::memcpy(&m, mk + p, sizeof m);
+        std::memcpy(&bb, b + p, sizeof bb);
+        std::memcpy(&kk, bk + p, sizeof kk);
+        const V2 v = m + vck;
+        const auto up = v > bb;
+        bb = up ? v : bb;
+        kk = up ? vkd : kk;
+        std::memcpy(b + p, &bb, sizeof bb);
+        std::memcpy(bk + p, &kk, sizeof kk);
+      }
+      for (; p < L; ++p) {
         const double v = mk[p] + ck;
         const bool up = v > b[p];
         b[p] = up ? v : b[p];
-        bk[p] = up ? k : bk[p];
+        bk[p] = up ? kd : bk[p];
       }
     }
     double* pb = parent_belief + static_cast<size_t>(t) * L;
     int* cm = child_mixture + static_cast<size_t>(t) * L;
     for (int p = 0; p < L; ++p) {
       pb[p] += b[p];  // -inf stays -inf
-      cm[p] = b[p] == -kInf ? -1 : bk[p];
+      cm[p] = b[p] == -kInf ? -1 : static_cast<int>(bk[p]);
     }
   }
 }
@@ -104,11 +125,15 @@ LevelSolution SolveTree(const Pose3dpsModel& model, const LevelProblem& pb, cons
     } else if (window) {
       // A parent state whose belief is already -inf for every mixture stays
       // so whatever this message is: skip it (window_messages.h, 4).
-      alive.assign(L, 0);
-      for (int t = 0; t < Kp; ++t) {
+      // The max over mixtures first (vectorises), then one compare per state.
+      ws.best.assign(parent_belief.begin(), parent_belief.begin() + L);
+      double* mx = ws.best.data();
+      for (int t = 1; t < Kp; ++t) {
         const double* b = parent_belief.data() + static_cast<size_t>(t) * L;
-        for (int p = 0; p < L; ++p) alive[p] |= b[p] > -kInf;
+        for (int p = 0; p < L; ++p) mx[p] = b[p] > mx[p] ? b[p] : mx[p];
       }
+      alive.resize(L);
+      for (int p = 0; p < L; ++p) alive[p] = mx[p] > -kInf;
       WindowScanOptions wo;
       wo.prune = options.prune;
       MessageWindow3D(model, i, ws.level, belief[i].data(), alive.data(), wo, options.threads, &msg, options.stats,

@@ -81,7 +81,7 @@ struct DpWorkspace {
   WindowLevel level;
   std::vector<uint8_t> alive;
   std::vector<double> best;
-  std::vector<int> best_k;
+  std::vector<double> best_k;  // mixture indices as doubles: the selects vectorise with the values'
   std::vector<std::vector<int>> spare;  // recycled int arrays
 
   void Recycle(LevelSolution&& solution);

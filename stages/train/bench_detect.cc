@@ -13,7 +13,9 @@
 // Times are the mean over the frames (after one untimed warm-up detection
 // per configuration; per frame the least of --repeat runs) of each step's process CPU seconds
 // (one thread: CPU = wall on an idle machine, steadier on a shared one) and
-// the wall total. The thesis's MATLAB implementation took 12 s per
+// the wall total; "states" are the 3DPS states with a score (summed over
+// levels) and "M evals" the window scan's (cell, mixture) evaluations in
+// millions (InferStats). The thesis's MATLAB implementation took 12 s per
 // view-frame on 6 cores (§5.3.4); the target of issue #5 is 150 ms on one.
 //
 //   orpose_bench_detect [--model M] [--dataset ROOT --recording R] [--frames N]
@@ -126,9 +128,9 @@ int main(int argc, char** argv) {
               model.parts[0].num_mixtures(), model.feature_dims, frames.size(), frames[0].bgr.cols,
               frames[0].bgr.rows, fs::path(root).filename().c_str(), recording.c_str());
   std::printf("CPU ms per view-frame (mean over the frames of the least of %d runs); thesis (MATLAB, 6 cores): 12000 ms; target 150 ms\n\n", repeat);
-  std::printf("| %-36s | lpo | %8s | %8s | %8s | %8s | %8s | %6s |\n", "scorer, pyramid", "features", "scoring",
-              "3DPS+NMS", "total", "wall", "cands");
-  std::printf("|%s|-----|----------|----------|----------|----------|----------|--------|\n",
+  std::printf("| %-36s | lpo | %8s | %8s | %8s | %8s | %8s | %6s | %7s | %8s |\n", "scorer, pyramid", "features",
+              "scoring", "3DPS+NMS", "total", "wall", "cands", "states", "M evals");
+  std::printf("|%s|-----|----------|----------|----------|----------|----------|--------|---------|----------|\n",
               std::string(38, '-').c_str());
   for (int lpo : {5, 10}) {
     if (only_lpo && lpo != only_lpo) continue;
@@ -146,6 +148,7 @@ int main(int argc, char** argv) {
       infer.detection.threshold = 0;
       double f_s = 0, s_s = 0, p_s = 0, wall = 0;
       size_t cands = 0;
+      double used_states = 0, evals = 0;  // 3DPS work: states with a score, (cell, mixture) evaluations
       // Built once per configuration, as the part_scoring stage builds one
       // per shard. One untimed detection first: the FFT scorer's template
       // spectra are computed once per model (then shared,
@@ -173,14 +176,18 @@ int main(int argc, char** argv) {
           wb = std::min(wb, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
           fb = std::min(fb, stats.features_cpu_s), sb = std::min(sb, stats.scoring_cpu_s);
           pb = std::min(pb, stats.pose3dps_cpu_s);
-          if (rep == 0) cands += found.size();
+          if (rep == 0) {
+            cands += found.size();
+            used_states += double(stats.infer.states - stats.infer.invalid_states - stats.infer.gated_states);
+            evals += double(stats.infer.scan.cells);
+          }
         }
         f_s += fb, s_s += sb, p_s += pb, wall += wb;
       }
       const double n = static_cast<double>(frames.size());
-      std::printf("| %-36s | %3d | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %6.1f |\n", c.label, lpo,
+      std::printf("| %-36s | %3d | %8.1f | %8.1f | %8.1f | %8.1f | %8.1f | %6.1f | %7.0f | %8.1f |\n", c.label, lpo,
                   1e3 * f_s / n, 1e3 * s_s / n, 1e3 * p_s / n, 1e3 * (f_s + s_s + p_s) / n, 1e3 * wall / n,
-                  cands / n);
+                  cands / n, used_states / n, evals / n / 1e6);
       std::fflush(stdout);
     }
   }
