@@ -49,6 +49,19 @@ stages:
     # Pyramid levels per octave: the default model was trained at 5 (FMP
     # trains at 5 and tests at 10; 10 doubles the 3DPS time).
     levels_per_octave: 5
+    # Per pixel only the levels its depth calls for (thesis §5.2.5's use of
+    # depth for scale): the default model took every positive at the level
+    # where a 1.7 m reference person at its depth is 200 px tall
+    # (stages/train/training_data.h), so [1.7, 1.7] m with no margin is the
+    # scale it was trained at. On the held-out sv-ct frames this is both the
+    # most accurate and the fastest setting measured (models/README.md:
+    # PCK 22.8 against 16.4 for the full pyramid, AP 0.111 against 0.045;
+    # 182 against 397 ms per view-frame on one core, orpose_bench_detect).
+    # Set pyramid: full for the thesis's exhaustive search over every level.
+    pyramid: depth_guided
+    person_height_m: [1.7, 1.7]
+    margin_levels: 0
+    model_height_px: 200
   # Stage 3: the model's part templates over every level -> score maps
   # (stages/pose3dps/score_maps.h).
   part_scoring:

@@ -5,8 +5,11 @@
 //
 //   GEMM scorer, full pyramid (the implementation before FFT scoring: the
 //     baseline), FFT scorer full pyramid, FFT scorer depth-guided pyramid
-//     (default guide [1.4, 2.0] m, margin 2; and the tightest measured in
-//     models/README.md, [1.7, 1.7] m, margin 0), at 5 and 10 levels per octave.
+//     (the features stage's default guide [1.4, 2.0] m, margin 2; [1.7, 1.7]
+//     m, margin 1; and [1.7, 1.7] m, margin 0: the scale training took every
+//     positive at, a 1.7 m reference person model_height_px tall
+//     (training_data.h), what configs/demo.yaml runs), at 5 and 10 levels
+//     per octave.
 //
 // Detection runs exactly as the held-out evaluation and the pipeline do it
 // (stages/train/mining.h DetectFrame: the same steps, in memory, no EXR).
@@ -121,6 +124,7 @@ int main(int argc, char** argv) {
       {"GEMM, full (baseline)", ScoringMethod::kGemm, "full", {1.4, 2.0}, 2},
       {"FFT, full", ScoringMethod::kFft, "full", {1.4, 2.0}, 2},
       {"FFT, guided [1.4, 2.0] m, margin 2", ScoringMethod::kFft, "depth_guided", {1.4, 2.0}, 2},
+      {"FFT, guided [1.7, 1.7] m, margin 1", ScoringMethod::kFft, "depth_guided", {1.7, 1.7}, 1},
       {"FFT, guided [1.7, 1.7] m, margin 0", ScoringMethod::kFft, "depth_guided", {1.7, 1.7}, 0},
   };
   std::printf("model %s (%s, %d joints x %d mixtures, %d dims), %zu rendered %dx%d frames of %s/%s, 1 thread\n",

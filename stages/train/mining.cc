@@ -90,9 +90,15 @@ Status DetectFrame(const TemplateScorer& scorer, const Pose3dpsModel& model, con
 Status MineFrame(const Pose3dpsModel& model, const WeightLayout& layout, const LoadedFrame& frame,
                  const features::FeatureOptions& features, uint64_t frame_key, const MiningOptions& options,
                  std::vector<MinedNegative>* out) {
+  const TemplateScorer scorer(model, kDefaultScoringMethod);
+  return MineFrame(scorer, model, layout, frame, features, frame_key, options, out);
+}
+
+Status MineFrame(const TemplateScorer& scorer, const Pose3dpsModel& model, const WeightLayout& layout,
+                 const LoadedFrame& frame, const features::FeatureOptions& features, uint64_t frame_key,
+                 const MiningOptions& options, std::vector<MinedNegative>* out) {
   FeaturePyramid pyramid;
   std::vector<SkeletonCandidate> found;
-  const TemplateScorer scorer(model, kDefaultScoringMethod);
   ORPOSE_RETURN_IF_ERROR(Detect(scorer, model, frame, features, options.infer, &pyramid, &found));
   out->clear();
   for (const SkeletonCandidate& c : found) {

@@ -432,11 +432,12 @@ Status TrainParts(const TrainPartsOptions& o, TrainSummary* summary) {
     std::vector<std::vector<MinedNegative>> found(frames.size());
     {
       Ticker tick(std::string(what) + ": mining frames", static_cast<int>(frames.size()));
+      const TemplateScorer scorer(model, kDefaultScoringMethod);  // the round's model, shared by the threads
       ParallelFor(static_cast<int>(frames.size()), o.threads, [&](int i) {
         LoadedFrame frame;
         if (LoadFrame(*data, data->frames()[frames[i]], false, &frame).ok()) {
-          const Status st = MineFrame(model, layout, frame, o.features, static_cast<uint64_t>(frames[i]) + 1, mining,
-                                      &found[i]);
+          const Status st = MineFrame(scorer, model, layout, frame, o.features, static_cast<uint64_t>(frames[i]) + 1,
+                                      mining, &found[i]);
           if (!st.ok()) Log("mining skipped a frame: %s", st.message().c_str());
         }
         tick.Tick();
