@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
   for (const PartModel& p : model.parts) maps += p.num_mixtures();
   std::printf("640x480, D = %d, %d templates 5x5; FFT plane %dx%d, template spectra %.0f MB, %.0f ms to compute\n",
               dims, maps, fft.fft()->plane(), fft.fft()->plane(),
-              4.0 * dims * maps * fft.fft()->plane() * (fft.fft()->plane() / 2 + 1) * 4 / 1e6, setup);
+              fft.fft()->spectra_bytes() / 1e6, setup);
   std::printf("%-11s %6s %7s %7s %-6s %8s %14s %8s %10s %10s\n", "levels", "cells", "planes", "threads", "scorer",
               "speedup", "ms/view-frame", "cpu ms", "GFLOP/s*", "rel.diff");
   for (int per_octave : {10, 5}) {

@@ -94,6 +94,7 @@ class FftCorrelator {
   double Cost(int rows, int cols, const std::vector<CellRect>* rects = nullptr) const;
 
   int plane() const { return n_; }
+  size_t spectra_bytes() const { return spectra_.size() * sizeof(float); }  // the template spectra's memory
   // The number of planes the levels' tiles take (for the bench's table).
   int PlaneCount(const FeaturePyramid& pyramid, const std::vector<int>& levels,
                  const std::vector<std::vector<CellRect>>* rects = nullptr) const;
