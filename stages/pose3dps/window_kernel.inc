@@ -170,7 +170,19 @@ void ScanParents(const EdgeSetup& e, int p0, int p1, EdgeMessages* out, WindowSc
         RB = std::max(RB, kr1[k]);
       }
       st.rows += std::max(0, RB - RA + 1);
-      for (int dr = RA; dr <= RB; ++dr) {
+      // Rows centre-out from the mixtures' mean row offset (clamped to the
+      // range): the maximiser usually lies near it, so the best values, and
+      // with them the thresholds that prune the rows and columns scanned
+      // after, are found first. Candidates then come in no index order: the
+      // updates below keep the smallest index among equal values explicitly.
+      double mean_dr = 0;
+      for (int k = 0; k < K; ++k) mean_dr += e.terms[k].ar;
+      const int centre = std::clamp(static_cast<int>(std::lround(mean_dr / std::max(K, 1))), std::min(RA, RB),
+                                    std::max(RA, RB));
+      for (int step = 0, span = RB - RA + 1; step < span + std::abs(2 * centre - RA - RB) + 1; ++step) {
+        // centre, centre + 1, centre - 1, centre + 2, ... (those inside [RA, RB])
+        const int dr = centre + ((step & 1) ? (step + 1) / 2 : -(step / 2));
+        if (dr < RA || dr > RB) continue;
         const int r = rp + dr;
         const VD vdr = Splat(dr);
         const VM row_in = (dr_lo <= vdr) & (vdr <= dr_hi);  // lanes whose box has the row (live ones)
@@ -246,7 +258,7 @@ void ScanParents(const EdgeSetup& e, int p0, int p1, EdgeMessages* out, WindowSc
               v = LoadD(B + dc) +
                   PairDeformation<kT>(t, LoadD(dx_row + o), LoadD(dy_row + o), LoadD(dz_row + o), dist, Splat(0.0));
             }
-            const VM up = v > bv;  // false for NaN: not allowed
+            const VM up = (v > bv) | ((v == bv) & (q < av));  // false for NaN: not allowed
             bv = up ? v : bv;
             av = up ? q : av;
           }
