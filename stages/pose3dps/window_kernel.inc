@@ -5,11 +5,12 @@
 // header: no include guard on purpose.
 //
 // The kernel runs W consecutive parents of one row in the lanes and loops
-// over child offsets (dr, dc) in lexicographic order: consecutive parents
-// have consecutive children (contiguous loads, no reductions), each lane
-// sees its candidates in increasing state index, so a strict > keeps the
-// first maximiser (the reference's tie rule), and the per-offset work (the
-// 3D distance) is shared by the W parents and the K mixtures.
+// over child offsets (dr, dc), rows centre-out from the mean row offset and
+// columns left to right: consecutive parents have consecutive children
+// (contiguous loads, no reductions), an update keeps the smaller state index
+// among equal values (the reference's tie rule, explicit since rows come
+// out of order), and the per-offset work (the 3D distance) is shared by the
+// W parents and the K mixtures.
 
 inline VD Splat(double v) { return VD{} + v; }
 inline VD Iota() {

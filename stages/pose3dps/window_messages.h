@@ -44,11 +44,14 @@
 //     result, only the work; the tests compare pruned, unpruned and the
 //     reference paths bit for bit, for every kernel the CPU has.
 //  4. psi3d_4, the pipeline's model, runs W consecutive parents of a row in
-//     the lanes (W = 8 with AVX-512) and loops over child offsets (dr, dc)
-//     in lexicographic order: consecutive parents have consecutive children,
-//     so loads are contiguous, a lane sees its candidates in increasing state
-//     index (a strict > keeps the first maximiser), and the per-offset
-//     distance is shared by W parents and K mixtures. psi3d_1..3 put the
+//     the lanes (W = 8 with AVX-512) and loops over child offsets (dr, dc),
+//     box rows centre-out from the mixtures' mean row offset (the maximiser
+//     is usually near it, so the thresholds that prune the later rows are
+//     found first), columns left to right: consecutive parents have
+//     consecutive children, so loads are contiguous, an update keeps the
+//     smaller state index among equal values explicitly (the reference's
+//     tie rule), and the per-offset distance is shared by W parents and K
+//     mixtures. psi3d_1..3 put the
 //     cells of one box row in the lanes instead (their bounds prune less, so
 //     most of a box is scanned and long contiguous rows pay).
 //  5. Parents whose belief is -inf for every mixture (no depth, gated, or a
