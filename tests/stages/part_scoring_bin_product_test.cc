@@ -55,26 +55,27 @@ TEST_P(BinProductTest, EqualsTheDoubleProductToRounding) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Kernels, BinProductTest, ::testing::Values("eigen", "avx2"));
+
 // The AVX2 kernel's promise (Eigen's blocking depends on P; the scorer
 // splits bins, not rows, over threads, so either is thread-independent).
-TEST_P(BinProductTest, AnAvx2RowDoesNotDependOnTheRowsBesideIt) {
-  if (GetParam() != "avx2") GTEST_SKIP() << "Eigen blocks by P";
+TEST(BinProduct, AnAvx2RowDoesNotDependOnTheRowsBesideIt) {
+  if (!SetBinProductIsa("avx2")) GTEST_SKIP() << "this CPU has no AVX2 and FMA";
   std::mt19937 rng(6);
   const int P = 32, K = 304, N = 120;
   const std::vector<float> F = Random(size_t(P) * K, &rng), W = Random(size_t(K) * N, &rng);
   std::vector<float> all(size_t(P) * N), part(size_t(P) * N);
   BinProduct(F.data(), W.data(), all.data(), P, K, N);
-  // Rows in chunks of 1, 3 and the rest, as a split over threads could give.
+  // Rows in chunks of 1, 3, 6 and the rest, as a split over threads could give.
   int p = 0;
   for (int len : {1, 3, 6, 22}) {
     BinProduct(F.data() + size_t(p) * K, W.data(), part.data() + size_t(p) * N, len, K, N);
     p += len;
   }
+  SetBinProductIsa("");
   ASSERT_EQ(p, P);
   EXPECT_EQ(0, std::memcmp(all.data(), part.data(), sizeof(float) * all.size()));
 }
-
-INSTANTIATE_TEST_SUITE_P(Kernels, BinProductTest, ::testing::Values("eigen", "avx2"));
 
 TEST(BinProduct, TheBestKernelIsTheDefault) {
   ASSERT_TRUE(SetBinProductIsa(""));
