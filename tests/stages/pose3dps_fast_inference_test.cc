@@ -522,14 +522,19 @@ std::vector<SkeletonCandidate> ReferenceCandidates(const Pose3dpsModel& model, c
   return all;
 }
 
+// The 10-joint synthetic psi3d_4 model with 2 mixtures of the InferFrame tests.
+Pose3dpsModel TwoMixturePsi3D4Model() {
+  SyntheticModelSpec spec;
+  spec.pairwise = PairwiseType::kPsi3D4;
+  spec.mixtures = 2;
+  return MakeSyntheticModel(spec);
+}
+
 TEST(Pose3dpsInferFrame, BacktrackingOnlyTheBestCandidatesChangesNothing) {
   // The reference: every root state above the threshold of every level
   // back-tracked, then ranked, cut and suppressed (detection.h).
   const PinholeCamera cam = SmallCamera();
-  SyntheticModelSpec spec;
-  spec.pairwise = PairwiseType::kPsi3D4;
-  spec.mixtures = 2;
-  const Pose3dpsModel model = MakeSyntheticModel(spec);
+  const Pose3dpsModel model = TwoMixturePsi3D4Model();
   const Frame f = MakeFrame(model, 41);
   for (int max_candidates : {1, 7, 50, 100000}) {
     InferOptions opt;
@@ -554,10 +559,7 @@ TEST(Pose3dpsInferFrame, BacktrackingOnlyTheBestCandidatesChangesNothing) {
 // every state.
 TEST(Pose3dpsInferFrame, StatesOnlyWhereScoresAreFiniteChangeNothing) {
   const PinholeCamera cam = SmallCamera();
-  SyntheticModelSpec spec;
-  spec.pairwise = PairwiseType::kPsi3D4;
-  spec.mixtures = 2;
-  const Pose3dpsModel model = MakeSyntheticModel(spec);
+  const Pose3dpsModel model = TwoMixturePsi3D4Model();
   Frame f = MakeFrame(model, 43);
   const float ninf = -std::numeric_limits<float>::infinity();
   for (size_t l = 0; l < f.maps.levels.size(); ++l) {
@@ -576,9 +578,16 @@ TEST(Pose3dpsInferFrame, StatesOnlyWhereScoresAreFiniteChangeNothing) {
   const std::vector<SkeletonCandidate> all = ReferenceCandidates(model, f, cam, opt, -5);
   ASSERT_FALSE(all.empty());
   EXPECT_EQ(st.candidates_before_nms, static_cast<int64_t>(all.size()));
-  ExpectSamePeople(fast, SuppressNonMaxima(all, opt.detection), "masked maps");
+  const std::vector<SkeletonCandidate> ref = SuppressNonMaxima(all, opt.detection);
+  ExpectSamePeople(fast, ref, "masked maps");
   // The 3D joints too: the needed cells' states are the full build's.
-  ASSERT_EQ(fast.size(), SuppressNonMaxima(all, opt.detection).size());
+  ASSERT_EQ(fast.size(), ref.size());
+  for (size_t i = 0; i < fast.size(); ++i) {
+    for (size_t j = 0; j < fast[i].joints.size(); ++j) {
+      EXPECT_EQ(fast[i].joints[j].depth, ref[i].joints[j].depth) << "person " << i << " joint " << j;
+      for (int a = 0; a < 3; ++a) EXPECT_EQ(fast[i].joints[j].p_cam[a], ref[i].joints[j].p_cam[a]) << i << "," << j;
+    }
+  }
 }
 
 // BuildStateSpace with `needed`: every needed cell's state (kind and
