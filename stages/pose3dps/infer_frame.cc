@@ -149,20 +149,15 @@ Status InferFrame(const Pose3dpsModel& model, const ScoreMaps& maps, const cv::M
     // need a state (a depth-guided pyramid's eval cells; the others are in
     // no configuration, their beliefs -inf), so only those and their fill
     // neighbourhoods get a median (state_space.h). psi2d keeps every state.
-    std::vector<uint8_t> needed;
-    if (is3d) {
-      needed.assign(static_cast<size_t>(lv.rows) * lv.cols, 0);
-      for (const cv::Mat& m : lv.maps) {
-        for (int r = 0; r < lv.rows; ++r) {
-          const float* row = m.ptr<float>(r);
-          uint8_t* nd = needed.data() + static_cast<size_t>(r) * lv.cols;
-          for (int c = 0; c < lv.cols; ++c) nd[c] |= row[c] > -std::numeric_limits<float>::infinity();
-        }
-      }
-      if (std::find(needed.begin(), needed.end(), 0) == needed.end()) needed.clear();  // all: no mask
+    cv::Mat needed;  // CV_8U, 255 = needed; empty = every cell
+    if (is3d && !lv.maps.empty()) {
+      const float ninf = -std::numeric_limits<float>::infinity();
+      needed = lv.maps[0] > ninf;
+      for (size_t m = 1; m < lv.maps.size(); ++m) needed |= lv.maps[m] > ninf;
+      if (cv::countNonZero(needed) == lv.rows * lv.cols) needed.release();  // all: no mask
     }
     const StateSpace ss = BuildStateSpace(depth, cam, lv.rows, lv.cols, lv.scale, maps.cell_size, opt.states,
-                                          needed.empty() ? nullptr : needed.data());
+                                          needed.empty() ? nullptr : needed.ptr<uint8_t>());
     st.states += ss.size();
     for (DepthKind k : ss.kind) {
       st.invalid_states += k == DepthKind::kInvalid;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/imgproc.hpp>
+
 #include "io/status.h"
 
 namespace orpose {
@@ -76,24 +78,12 @@ StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int r
   std::vector<double> cell_depth(ss.size(), kNaN);
   const int R = options.fill_radius_cells;
   // The cells whose median is read: the needed ones and, for their fill,
-  // every cell within R of one (a separable dilation of the mask).
-  std::vector<uint8_t> read;
+  // every cell within R of one (the mask dilated by a (2R + 1)^2 square).
+  cv::Mat read;
   if (needed) {
-    std::vector<uint8_t> h(ss.size(), 0);
+    const cv::Mat mask(rows, cols, CV_8U, const_cast<uint8_t*>(needed));
     const int Rd = std::max(R, 0);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) {
-        if (!needed[r * cols + c]) continue;
-        for (int cc = std::max(0, c - Rd); cc <= std::min(cols - 1, c + Rd); ++cc) h[r * cols + cc] = 1;
-      }
-    }
-    read.assign(ss.size(), 0);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) {
-        if (!h[r * cols + c]) continue;
-        for (int rr = std::max(0, r - Rd); rr <= std::min(rows - 1, r + Rd); ++rr) read[rr * cols + c] = 1;
-      }
-    }
+    cv::dilate(mask, read, cv::getStructuringElement(cv::MORPH_RECT, {2 * Rd + 1, 2 * Rd + 1}));
   }
   // Column footprints once per level; samples in a buffer sized for the
   // largest footprint (no push_back in the pixel loop).
@@ -113,7 +103,7 @@ StateSpace BuildStateSpace(const cv::Mat& depth, const PinholeCamera& cam, int r
     int y0, y1;
     Footprint(r, ss.stride_px, depth.rows, &y0, &y1);
     for (int c = 0; c < cols; ++c) {
-      if (needed && !read[r * cols + c]) continue;
+      if (needed && !read.at<uint8_t>(r, c)) continue;
       const int x0 = fx0[c], x1 = fx1[c];
       size_t n = 0;
       for (int y = y0; y < y1; ++y) {

@@ -60,7 +60,7 @@ struct StateSpace {
 // depth_decode stage's depth.Z). Empty depth gives every state kInvalid
 // (fine for psi2d).
 //
-// `needed` (optional, rows*cols, 1 = needed): only these cells need their
+// `needed` (optional, rows*cols, nonzero = needed): only these cells need their
 // state; every needed cell gets exactly the state it has without the mask
 // (its median, or its fill from the measured cells within
 // fill_radius_cells, which are read for it), the others may be left

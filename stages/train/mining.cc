@@ -87,13 +87,6 @@ Status DetectFrame(const TemplateScorer& scorer, const Pose3dpsModel& model, con
   return Detect(scorer, model, frame, features, options, &pyramid, out, stats);
 }
 
-Status MineFrame(const Pose3dpsModel& model, const WeightLayout& layout, const LoadedFrame& frame,
-                 const features::FeatureOptions& features, uint64_t frame_key, const MiningOptions& options,
-                 std::vector<MinedNegative>* out) {
-  const TemplateScorer scorer(model, kDefaultScoringMethod);
-  return MineFrame(scorer, model, layout, frame, features, frame_key, options, out);
-}
-
 Status MineFrame(const TemplateScorer& scorer, const Pose3dpsModel& model, const WeightLayout& layout,
                  const LoadedFrame& frame, const features::FeatureOptions& features, uint64_t frame_key,
                  const MiningOptions& options, std::vector<MinedNegative>* out) {

@@ -30,11 +30,8 @@ struct MiningOptions {
 };
 
 // Runs `model` over one loaded frame (pyramid from `features`).
-Status MineFrame(const Pose3dpsModel& model, const WeightLayout& layout, const LoadedFrame& frame,
-                 const features::FeatureOptions& features, uint64_t frame_key, const MiningOptions& options,
-                 std::vector<MinedNegative>* out);
-// The same with a scorer built once from `model` as it is now (DetectFrame
-// below): a mining round scores every frame with one model, shared by its threads.
+// `scorer` is built once from `model` as it is now (DetectFrame below): a
+// mining round scores every frame with one model, shared by its threads.
 Status MineFrame(const TemplateScorer& scorer, const Pose3dpsModel& model, const WeightLayout& layout,
                  const LoadedFrame& frame, const features::FeatureOptions& features, uint64_t frame_key,
                  const MiningOptions& options, std::vector<MinedNegative>* out);

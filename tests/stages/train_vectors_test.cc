@@ -69,7 +69,7 @@ TEST(TrainVectors, ModelScoreOfEveryCandidateEqualsWeightsDotFeatures) {
     mo.infer.detection.nms_overlap = 1.0;  // no suppression: many configurations
     mo.keep = 50;
     std::vector<MinedNegative> found;
-    ASSERT_TRUE(MineFrame(model, layout, frame, fo, 1, mo, &found).ok());
+    ASSERT_TRUE(MineFrame(TemplateScorer(model, kDefaultScoringMethod), model, layout, frame, fo, 1, mo, &found).ok());
     ASSERT_GE(found.size(), 3u) << PairwiseTypeName(type);
     for (const MinedNegative& n : found) {
       EXPECT_NEAR(n.features.Dot(v), n.score, 1e-3 * std::max(1.0, std::abs(n.score))) << PairwiseTypeName(type);
