@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "stages/part_scoring/bin_product.h"
 #include "stages/part_scoring/fft_scorer.h"
 #include "stages/part_scoring/template_scorer.h"
 #include "stages/pose3dps/synthetic_model.h"
@@ -69,6 +70,34 @@ double BestMs(int reps, Fn fn, double* cpu) {
     if (ms < best) best = ms, *cpu = CpuMs() - c0;
   }
   return best;
+}
+
+// The FFT scorer's per-bin product (bin_product.h), each kernel this CPU
+// runs on one batch: 32 planes x 2 D x 2 T for every bin of a plane x plane
+// r2c transform, Eigen the baseline.
+void BenchBinProducts(int plane, int dims, int maps, int reps) {
+  const int P = 32, K = 2 * dims, N = 2 * maps, bins = plane * (plane / 2 + 1);
+  std::mt19937 rng(2);
+  std::normal_distribution<float> g(0, 1);
+  std::vector<float> F(size_t(bins) * P * K), W(size_t(bins) * K * N), S(size_t(bins) * P * N);
+  for (float& x : F) x = g(rng);
+  for (float& x : W) x = g(rng);
+  std::printf("\nper-bin product, one batch (%d planes x %d x %d, %d bins), 1 thread\n", P, K, N, bins);
+  std::printf("%-8s %10s %10s %8s\n", "kernel", "ms/batch", "GMAC/s", "speedup");
+  double eigen = 0;
+  std::vector<std::string> isas = BinProductIsas();
+  std::reverse(isas.begin(), isas.end());  // eigen (the baseline) first
+  for (const std::string& isa : isas) {
+    SetBinProductIsa(isa);
+    double cpu = 0;
+    const double ms = BestMs(reps, [&] {
+      for (int b = 0; b < bins; ++b)
+        BinProduct(F.data() + size_t(b) * P * K, W.data() + size_t(b) * K * N, S.data() + size_t(b) * P * N, P, K, N);
+    }, &cpu);
+    if (isa == "eigen") eigen = ms;
+    std::printf("%-8s %10.1f %10.1f %8.2f\n", isa.c_str(), ms, double(bins) * P * K * N / 1e6 / ms, eigen / ms);
+  }
+  SetBinProductIsa("");
 }
 
 // max |a - b| / max |b| over the levels (the worst level).
@@ -170,5 +199,6 @@ int main(int argc, char** argv) {
                   "direct", "", n, "", gflop / (n / 1000), "(extrap.)");
     }
   }
+  BenchBinProducts(fft.fft()->plane(), dims, maps, reps);
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "stages/part_scoring/bin_product.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <atomic>
 
 #if defined(__GNUC__) && defined(__x86_64__)
@@ -67,19 +68,97 @@ __attribute__((target("avx2,fma"))) void BinProductAvx2(const float* F, const fl
   }
 }
 
+// AVX-512: R rows x C vectors of 16 columns, the last vector masked to the
+// columns left (so any N runs without a scalar tail); R = 8, C = 3: 24
+// accumulators + 3 loads + 1 broadcast of the 32 zmm. The same FMA chain
+// per value as the AVX2 kernel (zero, then k in increasing order): its
+// results equal the AVX2 kernel's bit for bit.
+template <int R, int C>
+__attribute__((target("avx512f"), always_inline)) inline void Block512(const float* F, const float* W, float* S, int K,
+                                                                        int N, __mmask16 last) {
+  __m512 acc[R][C];
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < C; ++c) acc[r][c] = _mm512_setzero_ps();
+  for (int k = 0; k < K; ++k) {
+    const float* w_row = W + static_cast<size_t>(k) * N;
+    __m512 w[C];
+    for (int c = 0; c + 1 < C; ++c) w[c] = _mm512_loadu_ps(w_row + 16 * c);
+    w[C - 1] = _mm512_maskz_loadu_ps(last, w_row + 16 * (C - 1));
+    for (int r = 0; r < R; ++r) {
+      const __m512 f = _mm512_set1_ps(F[static_cast<size_t>(r) * K + k]);
+      for (int c = 0; c < C; ++c) acc[r][c] = _mm512_fmadd_ps(f, w[c], acc[r][c]);
+    }
+  }
+  for (int r = 0; r < R; ++r) {
+    float* s_row = S + static_cast<size_t>(r) * N;
+    for (int c = 0; c + 1 < C; ++c) _mm512_storeu_ps(s_row + 16 * c, acc[r][c]);
+    _mm512_mask_storeu_ps(s_row + 16 * (C - 1), last, acc[r][C - 1]);
+  }
+}
+
+template <int C>
+__attribute__((target("avx512f"), always_inline)) inline void Panel512(const float* F, const float* W, float* S, int P,
+                                                                        int K, int N, __mmask16 last) {
+  int p = 0;
+  for (; p + 8 <= P; p += 8) Block512<8, C>(F + static_cast<size_t>(p) * K, W, S + static_cast<size_t>(p) * N, K, N, last);
+  for (; p + 4 <= P; p += 4) Block512<4, C>(F + static_cast<size_t>(p) * K, W, S + static_cast<size_t>(p) * N, K, N, last);
+  for (; p < P; ++p) Block512<1, C>(F + static_cast<size_t>(p) * K, W, S + static_cast<size_t>(p) * N, K, N, last);
+}
+
+__attribute__((target("avx512f"))) void BinProductAvx512(const float* F, const float* W, float* S, int P, int K,
+                                                          int N) {
+  for (int j = 0; j < N; j += 48) {
+    const int left = std::min(N - j, 48), vectors = (left + 15) / 16;
+    const __mmask16 last = static_cast<__mmask16>((1u << (left - 16 * (vectors - 1))) - 1u);
+    if (vectors == 3) Panel512<3>(F, W + j, S + j, P, K, N, last);
+    else if (vectors == 2) Panel512<2>(F, W + j, S + j, P, K, N, last);
+    else Panel512<1>(F, W + j, S + j, P, K, N, last);
+  }
+}
+
 bool HasAvx2Fma() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
+
+bool HasAvx512() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f");
+}
 #endif
 
-enum class Kernel { kEigen, kAvx2 };
+enum class Kernel { kEigen, kAvx2, kAvx512 };
+
+const char* Name(Kernel k) {
+  switch (k) {
+    case Kernel::kAvx512: return "avx512";
+    case Kernel::kAvx2: return "avx2";
+    case Kernel::kEigen: break;
+  }
+  return "eigen";
+}
+
+bool Supported(Kernel k) {
+  switch (k) {
+    case Kernel::kEigen: return true;
+#if ORPOSE_BIN_X86
+    case Kernel::kAvx2: {
+      static const bool avx2 = HasAvx2Fma();
+      return avx2;
+    }
+    case Kernel::kAvx512: {
+      static const bool avx512 = HasAvx512();
+      return avx512;
+    }
+#endif
+    default: return false;
+  }
+}
 
 Kernel Best() {
-#if ORPOSE_BIN_X86
-  static const bool avx2 = HasAvx2Fma();
-  if (avx2) return Kernel::kAvx2;
-#endif
+  for (Kernel k : {Kernel::kAvx512, Kernel::kAvx2}) {
+    if (Supported(k)) return k;
+  }
   return Kernel::kEigen;
 }
 
@@ -96,20 +175,37 @@ Kernel Current() {
 }  // namespace
 
 void BinProduct(const float* F, const float* W, float* S, int P, int K, int N) {
+  switch (Current()) {
 #if ORPOSE_BIN_X86
-  if (Current() == Kernel::kAvx2) return BinProductAvx2(F, W, S, P, K, N);
+    case Kernel::kAvx512: return BinProductAvx512(F, W, S, P, K, N);
+    case Kernel::kAvx2: return BinProductAvx2(F, W, S, P, K, N);
 #endif
-  BinProductEigen(F, W, S, P, K, N);
+    default: return BinProductEigen(F, W, S, P, K, N);
+  }
 }
 
-const char* BinProductIsa() { return Current() == Kernel::kAvx2 ? "avx2" : "eigen"; }
+const char* BinProductIsa() { return Name(Current()); }
+
+std::vector<std::string> BinProductIsas() {
+  std::vector<std::string> out;
+  for (Kernel k : {Kernel::kAvx512, Kernel::kAvx2, Kernel::kEigen}) {
+    if (Supported(k)) out.push_back(Name(k));
+  }
+  return out;
+}
 
 bool SetBinProductIsa(const std::string& isa) {
-  if (isa.empty()) Forced() = -1;
-  else if (isa == "eigen") Forced() = static_cast<int>(Kernel::kEigen);
-  else if (isa == "avx2" && Best() == Kernel::kAvx2) Forced() = static_cast<int>(Kernel::kAvx2);
-  else return false;
-  return true;
+  if (isa.empty()) {
+    Forced() = -1;
+    return true;
+  }
+  for (Kernel k : {Kernel::kAvx512, Kernel::kAvx2, Kernel::kEigen}) {
+    if (isa == Name(k) && Supported(k)) {
+      Forced() = static_cast<int>(k);
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace orpose

@@ -9,24 +9,31 @@
 // (chosen at run time), a register-blocked kernel computes 4 rows x 24
 // columns per pass over K, 8 floats wide with fused multiply-adds and no
 // packing (F's rows and W's column panel are read in place; the panel,
-// 24 x K floats, stays in L1 across the row blocks). Elsewhere, Eigen.
+// 24 x K floats, stays in L1 across the row blocks). With AVX-512 (a full
+// 512-bit datapath since AMD Zen 5 and Intel's server cores), 8 rows x 48
+// columns, 16 floats wide, the last vector of a panel masked. Elsewhere,
+// Eigen.
 //
-// With AVX2 every S value is one FMA chain over k in increasing order, so a
-// row does not depend on P or on the rows beside it; Eigen's order depends
-// on P. The scorer splits bins (whole products) over threads, so its
-// results never depend on the thread count with either kernel.
+// With AVX2 and AVX-512 every S value is one FMA chain over k in increasing
+// order, so the two give the same bits, and a row does not depend on P or
+// on the rows beside it; Eigen's order depends on P. The scorer splits bins
+// (whole products) over threads, so its results never depend on the thread
+// count with any kernel.
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace orpose {
 
 void BinProduct(const float* F, const float* W, float* S, int P, int K, int N);
 
-// "avx2" or "eigen": the kernel BinProduct runs with on this CPU.
+// "avx512", "avx2" or "eigen": the kernel BinProduct runs with on this CPU.
 const char* BinProductIsa();
-// Forces a kernel for tests and the bench ("avx2" only where supported;
-// "" = the best). Returns false for an unknown or unsupported name.
+// The kernels this CPU runs, fastest first.
+std::vector<std::string> BinProductIsas();
+// Forces a kernel for tests and the bench (one of BinProductIsas(); "" =
+// the best). Returns false for an unknown or unsupported name.
 bool SetBinProductIsa(const std::string& isa);
 
 }  // namespace orpose

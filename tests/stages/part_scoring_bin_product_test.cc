@@ -1,8 +1,9 @@
-// The FFT scorer's per-bin product (bin_product.h): the AVX2 kernel against
-// Eigen and against a double-precision product, over the shapes a frame
-// gives (P up to a batch of 32 planes, K = 2 x dims, N = 2 x templates) and
-// odd ones that leave row and column remainders; with AVX2, a row does not
-// depend on how many rows are computed with it.
+// The FFT scorer's per-bin product (bin_product.h): each kernel this CPU
+// runs (Eigen, AVX2, AVX-512) against a double-precision product, over the
+// shapes a frame gives (P up to a batch of 32 planes, K = 2 x dims, N = 2 x
+// templates) and odd ones that leave row and column remainders; AVX2 and
+// AVX-512 give the same bits, and with them a row does not depend on how
+// many rows are computed with it.
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -55,32 +56,55 @@ TEST_P(BinProductTest, EqualsTheDoubleProductToRounding) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Kernels, BinProductTest, ::testing::Values("eigen", "avx2"));
+INSTANTIATE_TEST_SUITE_P(Kernels, BinProductTest, ::testing::Values("eigen", "avx2", "avx512"));
 
-// The AVX2 kernel's promise (Eigen's blocking depends on P; the scorer
+// The FMA kernels' promise (Eigen's blocking depends on P; the scorer
 // splits bins, not rows, over threads, so either is thread-independent).
-TEST(BinProduct, AnAvx2RowDoesNotDependOnTheRowsBesideIt) {
-  if (!SetBinProductIsa("avx2")) GTEST_SKIP() << "this CPU has no AVX2 and FMA";
+// Rows in chunks of 1, 3, 6, 9 and the rest, as a split over threads could
+// give, cover both kernels' row remainders.
+class FmaBinProductTest : public BinProductTest {};
+
+TEST_P(FmaBinProductTest, ARowDoesNotDependOnTheRowsBesideIt) {
   std::mt19937 rng(6);
   const int P = 32, K = 304, N = 120;
   const std::vector<float> F = Random(size_t(P) * K, &rng), W = Random(size_t(K) * N, &rng);
   std::vector<float> all(size_t(P) * N), part(size_t(P) * N);
   BinProduct(F.data(), W.data(), all.data(), P, K, N);
-  // Rows in chunks of 1, 3, 6 and the rest, as a split over threads could give.
   int p = 0;
-  for (int len : {1, 3, 6, 22}) {
+  for (int len : {1, 3, 6, 9, 13}) {
     BinProduct(F.data() + size_t(p) * K, W.data(), part.data() + size_t(p) * N, len, K, N);
     p += len;
   }
-  SetBinProductIsa("");
   ASSERT_EQ(p, P);
   EXPECT_EQ(0, std::memcmp(all.data(), part.data(), sizeof(float) * all.size()));
 }
 
+INSTANTIATE_TEST_SUITE_P(Kernels, FmaBinProductTest, ::testing::Values("avx2", "avx512"));
+
+// One FMA chain per value in k order in both: the same bits, on every shape
+// (AVX-512's masked last vector against AVX2's 8-column and scalar tails).
+TEST(BinProduct, Avx512GivesTheAvx2KernelsBits) {
+  if (!SetBinProductIsa("avx512")) GTEST_SKIP() << "this CPU has no AVX-512";
+  std::mt19937 rng(7);
+  for (const Shape& s : {Shape{32, 304, 120}, Shape{9, 5, 1}, Shape{13, 17, 47}, Shape{8, 304, 49}, Shape{3, 2, 64}}) {
+    const std::vector<float> F = Random(size_t(s.P) * s.K, &rng), W = Random(size_t(s.K) * s.N, &rng);
+    std::vector<float> a(size_t(s.P) * s.N), b(size_t(s.P) * s.N);
+    ASSERT_TRUE(SetBinProductIsa("avx512"));
+    BinProduct(F.data(), W.data(), a.data(), s.P, s.K, s.N);
+    ASSERT_TRUE(SetBinProductIsa("avx2"));
+    BinProduct(F.data(), W.data(), b.data(), s.P, s.K, s.N);
+    EXPECT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(float) * a.size())) << s.P << "x" << s.K << "x" << s.N;
+  }
+  SetBinProductIsa("");
+}
+
 TEST(BinProduct, TheBestKernelIsTheDefault) {
   ASSERT_TRUE(SetBinProductIsa(""));
+  const std::vector<std::string> isas = BinProductIsas();
+  ASSERT_FALSE(isas.empty());
+  EXPECT_EQ(isas.back(), "eigen");
   const std::string best = BinProductIsa();
-  EXPECT_TRUE(best == "avx2" || best == "eigen") << best;
+  EXPECT_EQ(best, isas.front());
   EXPECT_FALSE(SetBinProductIsa("avx512-nonexistent"));
   EXPECT_EQ(best, BinProductIsa());
 }
