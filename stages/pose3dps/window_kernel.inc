@@ -1,7 +1,9 @@
 // The window-scan kernels of window_messages.cc, compiled once per
 // instruction set: the includer defines, in its own namespace, W (lanes),
-// VD (W doubles as a GCC vector type), Sqrt(VD) and LoadD / StoreD
-// (unaligned), and wraps this file in the matching target pragma. Not a
+// VD (W doubles as a GCC vector type), VM (its lane mask), Sqrt(VD),
+// LoadD / StoreD (unaligned), Any(VM) (some lane set) and MaxOf(a, b)
+// (a > b ? a : b lane by lane, NaN a giving b: x86's max), and wraps this
+// file in the matching target pragma. Not a
 // header: no include guard on purpose.
 //
 // The kernel runs W consecutive parents of one row in the lanes and loops
@@ -29,13 +31,7 @@ inline VD SlackV(VD t) { return Splat(kSlack) * (Splat(1.0) + AbsValue(t)); }  /
 
 // ---- the kernel: parents in lanes ------------------------------------------
 
-using VM = decltype(VD{} < VD{});  // a lane mask
-inline bool Any(VM m) {
-  for (int j = 0; j < W; ++j) {
-    if (m[j]) return true;
-  }
-  return false;
-}
+// VM, a lane mask (decltype(VD{} < VD{})), and Any(VM) come from the includer.
 inline double HMin(VD v) {
   double m = v[0];
   for (int j = 1; j < W; ++j) m = v[j] < m ? v[j] : m;
@@ -247,7 +243,12 @@ void ScanParents(const EdgeSetup& e, int p0, int p1, EdgeMessages* out, WindowSc
           const double* B = e.bpad + k * e.bpad_stride + qrow;
           const double* col = kT == 4 ? e.column + k * e.column_stride : nullptr;
           const double rt = row_term[k];
-          VD bv = best[k], av = arg[k];
+          // The row's own maximum, left to right: with indices increasing,
+          // a strict > keeps the first (smallest) index among equal values,
+          // and the running maximum is a max (one short dependency chain;
+          // the index select hangs off it). Then merged into the best with
+          // the explicit tie rule, once per row.
+          VD rb = ninf, ra = Splat(kNoIndex);
           VD q = Splat(static_cast<double>(qrow + klo[k])) + iota;
           for (int dc = klo[k]; dc <= khi[k]; ++dc, q += one) {
             const size_t o = static_cast<size_t>(dc - LO) * W;
@@ -259,13 +260,15 @@ void ScanParents(const EdgeSetup& e, int p0, int p1, EdgeMessages* out, WindowSc
               v = LoadD(B + dc) +
                   PairDeformation<kT>(t, LoadD(dx_row + o), LoadD(dy_row + o), LoadD(dz_row + o), dist, Splat(0.0));
             }
-            const VM up = (v > bv) | ((v == bv) & (q < av));  // false for NaN: not allowed
-            bv = up ? v : bv;
-            av = up ? q : av;
+            const VM up = v > rb;  // false for NaN: not allowed
+            ra = up ? q : ra;
+            rb = MaxOf(v, rb);     // v > rb ? v : rb, NaN v included
           }
-          best[k] = bv;
-          arg[k] = av;
-          thr[k] = bv > thr[k] ? bv : thr[k];
+          const VD bv = best[k], av = arg[k];
+          const VM up = (rb > bv) | ((rb == bv) & (ra < av));
+          best[k] = up ? rb : bv;
+          arg[k] = up ? ra : av;
+          thr[k] = best[k] > thr[k] ? best[k] : thr[k];
         }
       }
       for (int j = 0; j < W; ++j) {

@@ -106,6 +106,9 @@ typedef double VD __attribute__((vector_size(64)));
 inline VD Sqrt(VD v) { return (VD)_mm512_sqrt_pd((__m512d)v); }
 inline VD LoadD(const double* p) { return (VD)_mm512_loadu_pd(p); }
 inline void StoreD(double* p, VD v) { _mm512_storeu_pd(p, (__m512d)v); }
+using VM = decltype(VD{} < VD{});
+inline bool Any(VM m) { return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) != 0; }
+inline VD MaxOf(VD a, VD b) { return (VD)_mm512_max_pd((__m512d)a, (__m512d)b); }
 #include "stages/pose3dps/window_kernel.inc"
 }  // namespace
 }  // namespace isa_avx512
@@ -120,6 +123,9 @@ typedef double VD __attribute__((vector_size(32)));
 inline VD Sqrt(VD v) { return (VD)_mm256_sqrt_pd((__m256d)v); }
 inline VD LoadD(const double* p) { return (VD)_mm256_loadu_pd(p); }
 inline void StoreD(double* p, VD v) { _mm256_storeu_pd(p, (__m256d)v); }
+using VM = decltype(VD{} < VD{});
+inline bool Any(VM m) { return _mm256_movemask_pd((__m256d)m) != 0; }
+inline VD MaxOf(VD a, VD b) { return (VD)_mm256_max_pd((__m256d)a, (__m256d)b); }
 #include "stages/pose3dps/window_kernel.inc"
 }  // namespace
 }  // namespace isa_avx2
@@ -132,6 +138,9 @@ typedef double VD __attribute__((vector_size(16)));
 inline VD Sqrt(VD v) { return (VD)_mm_sqrt_pd((__m128d)v); }
 inline VD LoadD(const double* p) { return (VD)_mm_loadu_pd(p); }
 inline void StoreD(double* p, VD v) { _mm_storeu_pd(p, (__m128d)v); }
+using VM = decltype(VD{} < VD{});
+inline bool Any(VM m) { return _mm_movemask_pd((__m128d)m) != 0; }
+inline VD MaxOf(VD a, VD b) { return (VD)_mm_max_pd((__m128d)a, (__m128d)b); }
 #include "stages/pose3dps/window_kernel.inc"
 }  // namespace
 }  // namespace isa_sse2
@@ -151,6 +160,9 @@ inline VD LoadD(const double* p) {
   return v;
 }
 inline void StoreD(double* p, VD v) { std::memcpy(p, &v, sizeof v); }
+using VM = decltype(VD{} < VD{});
+inline bool Any(VM m) { return m[0] || m[1]; }
+inline VD MaxOf(VD a, VD b) { return a > b ? a : b; }
 #include "stages/pose3dps/window_kernel.inc"
 }  // namespace
 }  // namespace isa_generic
