@@ -1,6 +1,11 @@
+// The V8 helpers below are always inlined into the per-ISA clones: no
+// vector crosses a call, the ABI note does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 #include "stages/pose3dps/tree_dp.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 
@@ -10,14 +15,30 @@ namespace orpose {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Eight states a step in GCC vectors: GCC turned the scalar selects into
+// branches and stores under a condition, which it cannot vectorise. Each
+// function is cloned per instruction set (chosen at load time): one zmm, two
+// ymm or four xmm operations a step. The operations are lane-wise adds,
+// compares and selects, so every clone gives the same bits.
+typedef double V8 __attribute__((vector_size(64)));
+constexpr int kV8 = 8;
+
+__attribute__((always_inline)) inline V8 LoadV8(const double* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+__attribute__((always_inline)) inline void StoreV8(double* p, V8 v) { std::memcpy(p, &v, sizeof v); }
+
 // mu_t(p) = max_k M_k(p) + b_ij^{k,t}; B_j,t(p) += mu_t(p), with the first
 // maximising k. Loops over p innermost (contiguous, vectorisable: the K x K
 // co-occurrence max was 10 % of a psi2d level with p outermost), the
 // running argmax kept as a double beside the running max so that both
 // selects are vector blends (scalar, this loop was 16 % of 3DPS on a
 // guided frame).
-void AddChildMessage(const PartModel& part, int Kp, int L, const EdgeMessages& msg, std::vector<double>* best,
-                     std::vector<double>* best_k, double* parent_belief, int* child_mixture) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void AddChildMessage(
+    const PartModel& part, int Kp, int L, const EdgeMessages& msg, std::vector<double>* best,
+    std::vector<double>* best_k, double* parent_belief, int* child_mixture) {
   const int Kc = part.num_mixtures();
   best->resize(L);
   best_k->resize(L);
@@ -33,22 +54,13 @@ void AddChildMessage(const PartModel& part, int Kp, int L, const EdgeMessages& m
     for (int k = 1; k < Kc; ++k) {
       const double ck = part.cooccurrence[k][t], kd = k;
       const double* mk = msg.value.data() + static_cast<size_t>(k) * L;
-      // Two states a step in GCC vectors (GCC turned the scalar selects
-      // into branches and stores under a condition, which it cannot vectorise).
-      typedef double V2 __attribute__((vector_size(16)));
-      const V2 vck = V2{} + ck, vkd = V2{} + kd;
+      const V8 vck = V8{} + ck, vkd = V8{} + kd;
       int p = 0;
-      for (; p + 2 <= L; p += 2) {
-        V2 m, bb, kk;
-        std::memcpy(&m, mk + p, sizeof m);
-        std::memcpy(&bb, b + p, sizeof bb);
-        std::memcpy(&kk, bk + p, sizeof kk);
-        const V2 v = m + vck;
+      for (; p + kV8 <= L; p += kV8) {
+        const V8 v = LoadV8(mk + p) + vck, bb = LoadV8(b + p);
         const auto up = v > bb;
-        bb = up ? v : bb;
-        kk = up ? vkd : kk;
-        std::memcpy(b + p, &bb, sizeof bb);
-        std::memcpy(bk + p, &kk, sizeof kk);
+        StoreV8(b + p, up ? v : bb);
+        StoreV8(bk + p, up ? vkd : LoadV8(bk + p));
       }
       for (; p < L; ++p) {
         const double v = mk[p] + ck;
@@ -64,6 +76,22 @@ void AddChildMessage(const PartModel& part, int Kp, int L, const EdgeMessages& m
       cm[p] = b[p] == -kInf ? -1 : static_cast<int>(bk[p]);
     }
   }
+}
+
+// alive[p]: some mixture's belief at p is finite (window_messages.h, 4).
+// The max over mixtures first, then one compare per state.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void AliveStates(const double* belief, int K, int L,
+                                                                               std::vector<double>* scratch,
+                                                                               std::vector<uint8_t>* alive) {
+  scratch->assign(belief, belief + L);
+  double* mx = scratch->data();
+  for (int t = 1; t < K; ++t) {
+    const double* b = belief + static_cast<size_t>(t) * L;
+    for (int p = 0; p < L; ++p) mx[p] = b[p] > mx[p] ? b[p] : mx[p];
+  }
+  alive->resize(L);
+  uint8_t* a = alive->data();
+  for (int p = 0; p < L; ++p) a[p] = mx[p] > -kInf;
 }
 
 }  // namespace
@@ -125,15 +153,7 @@ LevelSolution SolveTree(const Pose3dpsModel& model, const LevelProblem& pb, cons
     } else if (window) {
       // A parent state whose belief is already -inf for every mixture stays
       // so whatever this message is: skip it (window_messages.h, 4).
-      // The max over mixtures first (vectorises), then one compare per state.
-      ws.best.assign(parent_belief.begin(), parent_belief.begin() + L);
-      double* mx = ws.best.data();
-      for (int t = 1; t < Kp; ++t) {
-        const double* b = parent_belief.data() + static_cast<size_t>(t) * L;
-        for (int p = 0; p < L; ++p) mx[p] = b[p] > mx[p] ? b[p] : mx[p];
-      }
-      alive.resize(L);
-      for (int p = 0; p < L; ++p) alive[p] = mx[p] > -kInf;
+      AliveStates(parent_belief.data(), Kp, L, &ws.best, &alive);
       WindowScanOptions wo;
       wo.prune = options.prune;
       MessageWindow3D(model, i, ws.level, belief[i].data(), alive.data(), wo, options.threads, &msg, options.stats,
