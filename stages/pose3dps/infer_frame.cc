@@ -207,6 +207,7 @@ Status InferFrame(const Pose3dpsModel& model, const ScoreMaps& maps, const cv::M
     dp.method = opt.messages;
     dp.stats = &st.scan;
     dp.workspace = &workspace;
+    dp.window_isa = opt.window_isa;
     if (is3d) {
       pb.states = &ss;
       pb.camera = &cam;

@@ -64,6 +64,9 @@ struct InferOptions {
   // Alg. 5.1 (the reference), kBruteForce all pairs.
   Message3DMethod messages = Message3DMethod::kWindowScan;
   GatingOptions gating;
+  // kWindowScan's kernel (WindowScanOptions::isa): "" = the best this CPU
+  // has; benchmarks force another to compare them. No effect on results.
+  std::string window_isa;
 };
 
 struct InferStats {

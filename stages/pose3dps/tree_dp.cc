@@ -156,6 +156,7 @@ LevelSolution SolveTree(const Pose3dpsModel& model, const LevelProblem& pb, cons
       AliveStates(parent_belief.data(), Kp, L, &ws.best, &alive);
       WindowScanOptions wo;
       wo.prune = options.prune;
+      wo.isa = options.window_isa;
       MessageWindow3D(model, i, ws.level, belief[i].data(), alive.data(), wo, options.threads, &msg, options.stats,
                       &ws.window);
     } else if (options.method == Message3DMethod::kNeighbourhoodMap) {

@@ -49,6 +49,7 @@ struct DpOptions {
   bool prune = true;                 // kWindowScan: exact bounds (window_messages.h); no effect on results
   WindowScanStats* stats = nullptr;  // kWindowScan: work counters are added here (may be null)
   DpWorkspace* workspace = nullptr;  // memory reused between calls (may be null); no effect on results
+  std::string window_isa;            // kWindowScan: WindowScanOptions::isa ("" = the best); no effect on results
 };
 
 struct EdgeBacktrack {

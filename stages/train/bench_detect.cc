@@ -24,6 +24,8 @@
 //   orpose_bench_detect [--model M] [--dataset ROOT --recording R] [--frames N]
 //                       [--lpo 5|10] [--only SUBSTRING-OF-A-ROW-LABEL] (for profiling one row)
 //                       [--repeat R] (per frame and step the least of R runs; default 3)
+//                       [--isa avx512|avx2|sse2|eigen|generic] (the FFT's per-bin product and the
+//                         window scan run this kernel where they have it; default the best)
 //
 // Without --dataset it renders a small sv-ct-like recording (configs/synth/
 // sv-ct.yaml's camera, 1-4 people) into a temporary folder.
@@ -37,7 +39,9 @@
 
 #include "datasets/generator.h"
 #include "datasets/synth_config.h"
+#include "stages/part_scoring/bin_product.h"
 #include "stages/pose3dps/model_io.h"
+#include "stages/pose3dps/window_messages.h"
 #include "stages/train/mining.h"
 #include "stages/train/training_data.h"
 
@@ -78,7 +82,7 @@ int main(int argc, char** argv) {
   std::string model_path = std::string(ORPOSE_SOURCE_DIR) + "/models/sv-ct-ihog-hdd-psi3d4.json";
   std::string root, recording = "day1";
   int max_frames = 6, only_lpo = 0, repeat = 3;
-  std::string only;
+  std::string only, isa;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--model")) model_path = argv[i + 1];
     if (!std::strcmp(argv[i], "--dataset")) root = argv[i + 1];
@@ -87,6 +91,25 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--lpo")) only_lpo = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--only")) only = argv[i + 1];
     if (!std::strcmp(argv[i], "--repeat")) repeat = std::max(1, std::atoi(argv[i + 1]));
+    if (!std::strcmp(argv[i], "--isa")) isa = argv[i + 1];
+  }
+  // A forced kernel: each of the two applies it if it has it; a name
+  // neither runs here is an error.
+  std::string window_isa;
+  if (!isa.empty()) {
+    const std::vector<std::string> bin = BinProductIsas(), window = WindowKernelIsas();
+    const bool for_bin = std::find(bin.begin(), bin.end(), isa) != bin.end();
+    const bool for_window = std::find(window.begin(), window.end(), isa) != window.end();
+    if (!for_bin && !for_window) {
+      std::fprintf(stderr, "--isa %s: not a kernel this CPU runs (per-bin product:", isa.c_str());
+      for (const auto& k : bin) std::fprintf(stderr, " %s", k.c_str());
+      std::fprintf(stderr, "; window scan:");
+      for (const auto& k : window) std::fprintf(stderr, " %s", k.c_str());
+      std::fprintf(stderr, ")\n");
+      return 2;
+    }
+    if (for_bin) SetBinProductIsa(isa);
+    if (for_window) window_isa = isa;
   }
   Pose3dpsModel model;
   if (Status st = ReadModelJson(model_path, &model); !st.ok()) {
@@ -131,6 +154,8 @@ int main(int argc, char** argv) {
               fs::path(model_path).filename().c_str(), PairwiseTypeName(model.pairwise), model.num_parts(),
               model.parts[0].num_mixtures(), model.feature_dims, frames.size(), frames[0].bgr.cols,
               frames[0].bgr.rows, fs::path(root).filename().c_str(), recording.c_str());
+  std::printf("kernels: per-bin product %s, window scan %s\n", BinProductIsa(),
+              window_isa.empty() ? WindowKernelIsa() : window_isa.c_str());
   std::printf("CPU ms per view-frame (mean over the frames of the least of %d runs); thesis (MATLAB, 6 cores): 12000 ms; target 150 ms\n\n", repeat);
   std::printf("| %-36s | lpo | %8s | %8s | %8s | %8s | %8s | %6s | %7s | %8s |\n", "scorer, pyramid", "features",
               "scoring", "3DPS+NMS", "total", "wall", "cands", "states", "M evals");
@@ -150,6 +175,7 @@ int main(int argc, char** argv) {
       fo.model_height_px = model_height;
       InferOptions infer;
       infer.detection.threshold = 0;
+      infer.window_isa = window_isa;
       double f_s = 0, s_s = 0, p_s = 0, wall = 0;
       size_t cands = 0;
       double used_states = 0, evals = 0;  // 3DPS work: states with a score, (cell, mixture) evaluations
