@@ -3,16 +3,18 @@
 // VD (W doubles as a GCC vector type), VM (its lane mask), Sqrt(VD),
 // LoadD / StoreD (unaligned), Any(VM) (some lane set) and MaxOf(a, b)
 // (a > b ? a : b lane by lane, NaN a giving b: x86's max), and wraps this
-// file in the matching target pragma. Not a
-// header: no include guard on purpose.
+// file in the matching target pragma. Not a header: no include guard on
+// purpose.
 //
 // The kernel runs W consecutive parents of one row in the lanes and loops
 // over child offsets (dr, dc), rows centre-out from the mean row offset and
 // columns left to right: consecutive parents have consecutive children
-// (contiguous loads, no reductions), an update keeps the smaller state index
-// among equal values (the reference's tie rule, explicit since rows come
-// out of order), and the per-offset work (the 3D distance) is shared by the
-// W parents and the K mixtures.
+// (contiguous loads, no reductions); each row's maximum is its own (a strict
+// > left to right keeps the smallest index of the row) and is merged into
+// the best keeping the smaller state index among equal values (the
+// reference's tie rule, explicit since rows come out of order); the
+// per-offset work (the 3D distance) is shared by the W parents and the K
+// mixtures.
 
 inline VD Splat(double v) { return VD{} + v; }
 inline VD Iota() {
