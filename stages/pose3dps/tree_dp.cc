@@ -1,5 +1,5 @@
-// The V8 helpers below are always inlined into the per-ISA clones: no
-// vector crosses a call, the ABI note does not apply.
+// The vector lanes below live inside their per-ISA functions: no vector
+// crosses a call, the ABI note does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 #include "stages/pose3dps/tree_dp.h"
@@ -15,30 +15,24 @@ namespace orpose {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Eight states a step in GCC vectors: GCC turned the scalar selects into
-// branches and stores under a condition, which it cannot vectorise. Each
-// function is cloned per instruction set (chosen at load time): one zmm, two
-// ymm or four xmm operations a step. The operations are lane-wise adds,
-// compares and selects, so every clone gives the same bits.
-typedef double V8 __attribute__((vector_size(64)));
-constexpr int kV8 = 8;
-
-__attribute__((always_inline)) inline V8 LoadV8(const double* p) {
-  V8 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-__attribute__((always_inline)) inline void StoreV8(double* p, V8 v) { std::memcpy(p, &v, sizeof v); }
-
 // mu_t(p) = max_k M_k(p) + b_ij^{k,t}; B_j,t(p) += mu_t(p), with the first
 // maximising k. Loops over p innermost (contiguous, vectorisable: the K x K
 // co-occurrence max was 10 % of a psi2d level with p outermost), the
 // running argmax kept as a double beside the running max so that both
 // selects are vector blends (scalar, this loop was 16 % of 3DPS on a
-// guided frame).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void AddChildMessage(
-    const PartModel& part, int Kp, int L, const EdgeMessages& msg, std::vector<double>* best,
-    std::vector<double>* best_k, double* parent_belief, int* child_mixture) {
+// guided frame; GCC turned the scalar selects into branches and stores
+// under a condition, which it cannot vectorise). W states a step in a GCC
+// vector of W doubles, one register of the instruction set the caller is
+// compiled for (wider generic vectors GCC splits through memory: 10 % slower
+// 3DPS); the operations are lane-wise adds, compares and selects, so every
+// width gives the same bits.
+template <int W>
+__attribute__((always_inline)) inline void AddChildMessageLanes(const PartModel& part, int Kp, int L,
+                                                                const EdgeMessages& msg, std::vector<double>* best,
+                                                                std::vector<double>* best_k, double* parent_belief,
+                                                                int* child_mixture) {
+  typedef double V __attribute__((vector_size(8 * W)));
+  typedef int64_t M __attribute__((vector_size(8 * W)));  // a lane mask (explicit: GCC 12 deduces bool in a template)
   const int Kc = part.num_mixtures();
   best->resize(L);
   best_k->resize(L);
@@ -54,13 +48,19 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void AddChildMessag
     for (int k = 1; k < Kc; ++k) {
       const double ck = part.cooccurrence[k][t], kd = k;
       const double* mk = msg.value.data() + static_cast<size_t>(k) * L;
-      const V8 vck = V8{} + ck, vkd = V8{} + kd;
+      const V vck = V{} + ck, vkd = V{} + kd;
       int p = 0;
-      for (; p + kV8 <= L; p += kV8) {
-        const V8 v = LoadV8(mk + p) + vck, bb = LoadV8(b + p);
-        const auto up = v > bb;
-        StoreV8(b + p, up ? v : bb);
-        StoreV8(bk + p, up ? vkd : LoadV8(bk + p));
+      for (; p + W <= L; p += W) {
+        V m, bb, kk;
+        std::memcpy(&m, mk + p, sizeof m);
+        std::memcpy(&bb, b + p, sizeof bb);
+        std::memcpy(&kk, bk + p, sizeof kk);
+        const V v = m + vck;
+        const M up = v > bb;
+        bb = up ? v : bb;
+        kk = up ? vkd : kk;
+        std::memcpy(b + p, &bb, sizeof bb);
+        std::memcpy(bk + p, &kk, sizeof kk);
       }
       for (; p < L; ++p) {
         const double v = mk[p] + ck;
@@ -76,6 +76,43 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void AddChildMessag
       cm[p] = b[p] == -kInf ? -1 : static_cast<int>(bk[p]);
     }
   }
+}
+
+using AddChildMessageFn = void (*)(const PartModel&, int, int, const EdgeMessages&, std::vector<double>*,
+                                   std::vector<double>*, double*, int*);
+
+#if defined(__GNUC__) && defined(__x86_64__)
+__attribute__((target("avx512f"))) void AddChildMessageAvx512(const PartModel& part, int Kp, int L,
+                                                                const EdgeMessages& msg, std::vector<double>* best,
+                                                                std::vector<double>* best_k, double* parent_belief,
+                                                                int* child_mixture) {
+  AddChildMessageLanes<8>(part, Kp, L, msg, best, best_k, parent_belief, child_mixture);
+}
+__attribute__((target("avx2"))) void AddChildMessageAvx2(const PartModel& part, int Kp, int L,
+                                                           const EdgeMessages& msg, std::vector<double>* best,
+                                                           std::vector<double>* best_k, double* parent_belief,
+                                                           int* child_mixture) {
+  AddChildMessageLanes<4>(part, Kp, L, msg, best, best_k, parent_belief, child_mixture);
+}
+#endif
+void AddChildMessageSse2(const PartModel& part, int Kp, int L, const EdgeMessages& msg, std::vector<double>* best,
+                         std::vector<double>* best_k, double* parent_belief, int* child_mixture) {
+  AddChildMessageLanes<2>(part, Kp, L, msg, best, best_k, parent_belief, child_mixture);
+}
+
+AddChildMessageFn PickAddChildMessage() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return AddChildMessageAvx512;
+  if (__builtin_cpu_supports("avx2")) return AddChildMessageAvx2;
+#endif
+  return AddChildMessageSse2;
+}
+
+void AddChildMessage(const PartModel& part, int Kp, int L, const EdgeMessages& msg, std::vector<double>* best,
+                     std::vector<double>* best_k, double* parent_belief, int* child_mixture) {
+  static const AddChildMessageFn fn = PickAddChildMessage();
+  fn(part, Kp, L, msg, best, best_k, parent_belief, child_mixture);
 }
 
 // alive[p]: some mixture's belief at p is finite (window_messages.h, 4).
