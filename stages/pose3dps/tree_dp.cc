@@ -116,10 +116,15 @@ void AddChildMessage(const PartModel& part, int Kp, int L, const EdgeMessages& m
 }
 
 // alive[p]: some mixture's belief at p is finite (window_messages.h, 4).
-// The max over mixtures first, then one compare per state.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void AliveStates(const double* belief, int K, int L,
-                                                                               std::vector<double>* scratch,
-                                                                               std::vector<uint8_t>* alive) {
+// The max over mixtures first, then one compare per state; plain loops,
+// vectorised by GCC once per instruction set (x86-64).
+#if defined(__GNUC__) && defined(__x86_64__)
+#define ORPOSE_PER_ISA_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define ORPOSE_PER_ISA_CLONES
+#endif
+ORPOSE_PER_ISA_CLONES void AliveStates(const double* belief, int K, int L, std::vector<double>* scratch,
+                                       std::vector<uint8_t>* alive) {
   scratch->assign(belief, belief + L);
   double* mx = scratch->data();
   for (int t = 1; t < K; ++t) {
