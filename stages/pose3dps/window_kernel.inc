@@ -28,7 +28,6 @@ inline double HMax(VD v) {
   return m;
 }
 inline VD MinV(VD a, VD b) { return a < b ? a : b; }
-inline VD MaxV(VD a, VD b) { return a > b ? a : b; }
 inline VD SlackV(VD t) { return Splat(kSlack) * (Splat(1.0) + AbsValue(t)); }  // window_messages.cc
 
 // ---- the kernel: parents in lanes ------------------------------------------
@@ -53,7 +52,7 @@ inline bool QuadRange(double w1, double w2, double centre, VD need, VM on, int d
   const double inv = 1 / (2 * w2);
   const VD u1 = (sq - w1) * inv, u2 = (zero - w1 - sq) * inv;  // (-w1 +- sqrt(D)) / (2 w2)
   const double fa = HMin(ok ? MinV(u1, u2) : Splat(kInf)) + (centre - 1);
-  const double fb = HMax(ok ? MaxV(u1, u2) : Splat(-kInf)) + (centre + 1);
+  const double fb = HMax(ok ? MaxOf(u1, u2) : Splat(-kInf)) + (centre + 1);
   *lo = fa <= d_min ? d_min : (fa > d_max ? d_max + 1 : static_cast<int>(std::floor(fa)));
   *hi = fb >= d_max ? d_max : (fb < d_min ? d_min - 1 : static_cast<int>(std::ceil(fb)));
   return *lo <= *hi;
